@@ -1,0 +1,1 @@
+"""fodiff actuator node: one robot's FOPI motion and spray control."""

@@ -1,0 +1,1 @@
+"""fodiff system level: scenario files, recorder, replay, report and process launcher."""

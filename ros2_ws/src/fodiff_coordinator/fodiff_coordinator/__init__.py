@@ -1,0 +1,1 @@
+"""fodiff coordinator node: Voronoi coverage of the sensors among the robots."""

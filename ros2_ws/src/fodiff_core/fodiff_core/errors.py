@@ -1,0 +1,90 @@
+"""Domain errors of fodiff_core and the checks that raise them.
+
+Every check names the parameter, the value it got and the range it allows, so a user can
+fix a bad YAML file or constructor call without reading the code.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+
+class FodiffError(Exception):
+    """Base class of every error fodiff_core raises on purpose."""
+
+
+class ParameterError(FodiffError, ValueError):
+    """A parameter is missing, of the wrong type, or outside its allowed range."""
+
+
+def _interval(low: float | None, high: float | None, low_open: bool, high_open: bool) -> str:
+    left = "(" if low_open or low is None else "["
+    right = ")" if high_open or high is None else "]"
+    lo = "-inf" if low is None else repr(low)
+    hi = "inf" if high is None else repr(high)
+    return f"{left}{lo}, {hi}{right}"
+
+
+def check_real(
+    name: str,
+    value: Any,
+    *,
+    low: float | None = None,
+    high: float | None = None,
+    low_open: bool = False,
+    high_open: bool = False,
+) -> float:
+    """Return ``value`` as a finite float inside the given interval, or raise ParameterError.
+
+    ``low_open``/``high_open`` make the bound strict. The message names the parameter,
+    its value and the allowed interval, e.g. ``alpha = 1.5 is outside the allowed range (0, 1)``.
+    """
+    allowed = _interval(low, high, low_open, high_open)
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        try:
+            import numpy as np
+
+            if isinstance(value, np.generic) and np.issubdtype(type(value), np.number):
+                value = value.item()
+            else:
+                raise TypeError
+        except TypeError:
+            raise ParameterError(
+                f"{name} = {value!r} is not a real number; allowed range {allowed}"
+            ) from None
+    number = float(value)
+    if not math.isfinite(number):
+        raise ParameterError(f"{name} = {value!r} is not finite; allowed range {allowed}")
+    too_low = low is not None and (number <= low if low_open else number < low)
+    too_high = high is not None and (number >= high if high_open else number > high)
+    if too_low or too_high:
+        raise ParameterError(f"{name} = {value!r} is outside the allowed range {allowed}")
+    return number
+
+
+def check_int(name: str, value: Any, *, low: int | None = None, high: int | None = None) -> int:
+    """Return ``value`` as an int inside ``[low, high]``, or raise ParameterError."""
+    allowed = _interval(low, high, False, False)
+    if isinstance(value, bool) or not isinstance(value, int):
+        try:
+            import numpy as np
+
+            if isinstance(value, np.integer):
+                value = int(value)
+            else:
+                raise TypeError
+        except TypeError:
+            raise ParameterError(
+                f"{name} = {value!r} is not an integer; allowed range {allowed}"
+            ) from None
+    if (low is not None and value < low) or (high is not None and value > high):
+        raise ParameterError(f"{name} = {value!r} is outside the allowed range {allowed}")
+    return int(value)
+
+
+def check_choice(name: str, value: Any, choices: tuple[str, ...]) -> str:
+    """Return ``value`` if it is one of ``choices``, or raise ParameterError listing them."""
+    if value not in choices:
+        raise ParameterError(f"{name} = {value!r} is not one of {', '.join(map(repr, choices))}")
+    return str(value)

@@ -1,0 +1,36 @@
+# The PyPI wheels of ROS 2 export `*__rosidl_generator_py` targets whose include directories
+# name the Python of the machine that built the wheels (e.g. /opt/python/cp311-cp311/...).
+# CMake refuses imported targets with non-existent include directories, so drop every include
+# directory that does not exist and add this interpreter's Python and NumPy headers instead.
+# On a regular ROS 2 installation every listed directory exists and nothing changes.
+
+function(fodiff_drop_missing_include_dirs)
+  get_property(imported DIRECTORY PROPERTY IMPORTED_TARGETS)
+  set(repaired "")
+  foreach(target IN LISTS imported)
+    get_target_property(dirs ${target} INTERFACE_INCLUDE_DIRECTORIES)
+    if(NOT dirs)
+      continue()
+    endif()
+    set(kept "")
+    set(dropped FALSE)
+    foreach(dir IN LISTS dirs)
+      if(dir MATCHES "^\\$<" OR EXISTS "${dir}")
+        list(APPEND kept "${dir}")
+      else()
+        set(dropped TRUE)
+      endif()
+    endforeach()
+    if(dropped)
+      if(NOT Python3_INCLUDE_DIRS)
+        find_package(Python3 REQUIRED COMPONENTS Interpreter Development NumPy)
+      endif()
+      list(APPEND kept ${Python3_INCLUDE_DIRS} ${Python3_NumPy_INCLUDE_DIRS})
+      set_target_properties(${target} PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${kept}")
+      list(APPEND repaired ${target})
+    endif()
+  endforeach()
+  if(repaired)
+    message(STATUS "fodiff_msgs: replaced missing include directories of: ${repaired}")
+  endif()
+endfunction()

@@ -1,0 +1,8 @@
+# One robot's Voronoi cell, as seen by the coordinator at t_k (nested in CoverageState).
+
+uint32 robot_id                 # robot index, 0-based
+geometry_msgs/Point centroid    # desired position lbar_i (eq. 13), refreshed every cvt_period
+float64 mass                    # M_Vi (eq. 12): amount of pollutant in the cell (amount units)
+float64 mean_concentration      # phibar_i (section 4.5): mean over cell ∩ sensing disc, in the
+                                # controller's unit (nodal amount h^2 phi by default, see `unit`)
+geometry_msgs/Point[] polygon   # the cell clipped to the unit square, counter-clockwise (z = 0)

@@ -1,0 +1,35 @@
+# Source this file (bash or zsh) to enter the fodiff environment:
+#   source scripts/env.sh
+# It activates .venv, overlays the colcon workspace, and keeps ROS discovery on this machine.
+# Run scripts/setup.sh first (scripts/run_system.py and the test command do it for you).
+
+if [ -n "${BASH_SOURCE[0]:-}" ]; then
+  _fodiff_here="${BASH_SOURCE[0]}"
+else
+  _fodiff_here="${(%):-%x}"  # zsh
+fi
+_fodiff_root="$(cd "$(dirname "$_fodiff_here")/.." && pwd)"
+
+if [ ! -f "$_fodiff_root/.venv/bin/activate" ] || [ ! -f "$_fodiff_root/ros2_ws/install/setup.sh" ]; then
+  echo "env.sh: fodiff is not set up yet; run $_fodiff_root/scripts/setup.sh" >&2
+else
+  # shellcheck disable=SC1091
+  . "$_fodiff_root/.venv/bin/activate"
+  # The venv is the ROS prefix of the PyPI wheels (share/, lib/): put it under the overlay.
+  case ":${AMENT_PREFIX_PATH:-}:" in
+    *":$VIRTUAL_ENV:"*) ;;
+    *) export AMENT_PREFIX_PATH="$VIRTUAL_ENV${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}" ;;
+  esac
+  COLCON_CURRENT_PREFIX="$_fodiff_root/ros2_ws/install"
+  if [ -n "${ZSH_VERSION:-}" ]; then
+    . "$_fodiff_root/ros2_ws/install/setup.zsh"
+  else
+    # shellcheck disable=SC1091
+    . "$_fodiff_root/ros2_ws/install/setup.bash"
+  fi
+  unset COLCON_CURRENT_PREFIX
+  export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
+  export RMW_IMPLEMENTATION="${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
+  export FODIFF_ROOT="$_fodiff_root"
+fi
+unset _fodiff_here _fodiff_root

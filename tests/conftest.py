@@ -1,0 +1,61 @@
+"""Shared pytest fixtures: a fresh ROS domain per test, rclpy contexts, bounded waits.
+
+Every test runs with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and its own ROS_DOMAIN_ID, so
+that other ROS processes on this machine (or another pytest run) never see its traffic.
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+import time
+from collections.abc import Callable, Iterator
+from typing import Any
+
+import pytest
+
+os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+
+# Fast DDS accepts domain ids 0..232; start from a per-run offset so concurrent runs differ.
+_DOMAIN_RANGE = 200
+_domain_counter = itertools.count((os.getpid() * 37) % _DOMAIN_RANGE)
+
+DEFAULT_TIMEOUT = 20.0
+
+
+def next_domain_id() -> int:
+    """A domain id not used by an earlier test of this run."""
+    return 10 + next(_domain_counter) % _DOMAIN_RANGE
+
+
+@pytest.fixture(autouse=True)
+def ros_domain_id(monkeypatch: pytest.MonkeyPatch) -> int:
+    """Give every test (and every process it starts) its own ROS_DOMAIN_ID."""
+    domain = next_domain_id()
+    monkeypatch.setenv("ROS_DOMAIN_ID", str(domain))
+    monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    return domain
+
+
+@pytest.fixture
+def rclpy_context(ros_domain_id: int) -> Iterator[Any]:
+    """An initialised rclpy context on the test's domain, shut down afterwards."""
+    rclpy = pytest.importorskip("rclpy")
+    context = rclpy.context.Context()
+    rclpy.init(context=context, domain_id=ros_domain_id)
+    try:
+        yield context
+    finally:
+        context.try_shutdown()
+
+
+def spin_until(
+    executor: Any, done: Callable[[], bool], timeout: float = DEFAULT_TIMEOUT
+) -> bool:
+    """Spin ``executor`` until ``done()`` is true or ``timeout`` seconds have passed."""
+    deadline = time.monotonic() + timeout
+    while not done():
+        if time.monotonic() > deadline:
+            return False
+        executor.spin_once(timeout_sec=0.05)
+    return True
