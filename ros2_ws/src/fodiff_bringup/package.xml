@@ -9,6 +9,7 @@
 
   <exec_depend>fodiff_core</exec_depend>
   <exec_depend>fodiff_msgs</exec_depend>
+  <exec_depend>fodiff_ros</exec_depend>
   <exec_depend>fodiff_field</exec_depend>
   <exec_depend>fodiff_coordinator</exec_depend>
   <exec_depend>fodiff_actuator</exec_depend>

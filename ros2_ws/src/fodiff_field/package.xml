@@ -9,6 +9,7 @@
 
   <exec_depend>fodiff_core</exec_depend>
   <exec_depend>fodiff_msgs</exec_depend>
+  <exec_depend>fodiff_ros</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>

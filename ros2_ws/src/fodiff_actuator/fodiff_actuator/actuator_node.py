@@ -1,0 +1,178 @@
+"""The actuator node of one robot: FOPI motion (eq. 20) and spray (eq. 26) loops in lockstep.
+
+It announces ActuatorState(0) (its initial position), then for each CoverageState(k): computes
+the control at t_k from its cell, publishes SprayCommand(k), integrates its dynamics to
+t_{k+1} and publishes ActuatorState(k+1). The numerics are fodiff_core's ActuatorStep; this
+node only translates.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+from fodiff_core.errors import ParameterError
+from fodiff_core.scenario import ParamSpec, Scenario
+from fodiff_core.system import ActuatorStep
+from fodiff_msgs.msg import ActuatorState, CoverageState, SprayCommand
+from fodiff_ros.convert import (
+    actuator_state_msg,
+    coverage_snapshot,
+    spray_command_msg,
+    step_nanoseconds,
+)
+from fodiff_ros.errors import MessageError
+from fodiff_ros.lockstep_node import (
+    EXIT_BAD_PARAMETER,
+    EXIT_FAILED,
+    STARTUP_TIMEOUT_SPEC,
+    TIMEOUT_SPEC,
+    UPSTREAM_TIMEOUTS,
+    LockstepNode,
+    with_sim_time,
+)
+from fodiff_ros.parameters import declare, declare_scenario
+from fodiff_ros.qos import LOCKSTEP
+from fodiff_ros.runner import main_for
+
+ROBOT_ID_SPEC = ParamSpec(
+    name="robot_id",
+    type="int",
+    default=0,
+    description="this robot's index i, 0-based; must be below robots.count",
+    low=0,
+    high=63,
+)
+INITIAL_POSITION_SPEC = ParamSpec(
+    name="initial_position",
+    type="float_list",
+    default=(),
+    description="[x, y] start position in the unit square; empty takes robots.initial_positions",
+    low=0.0,
+    high=1.0,
+)
+DUPLICATE_CHECK_SPEC = ParamSpec(
+    name="duplicate_check",
+    type="float",
+    default=1.0,
+    description="wall seconds spent at start looking for another actuator with the same "
+    "robot_id before announcing this one; 0 skips the check",
+    low=0.0,
+    high=60.0,
+)
+
+
+def _placed(scenario: Scenario, robot_id: int, position: tuple[float, ...]) -> Scenario:
+    """The scenario with robot ``robot_id`` starting at ``position`` (if one is given)."""
+    if not position:
+        return scenario
+    if len(position) != 2:
+        raise ParameterError(
+            f"initial_position = {list(position)!r} must hold two numbers [x, y] in [0.0, 1.0]"
+        )
+    values = list(scenario.robots.initial_positions)
+    values[2 * robot_id : 2 * robot_id + 2] = position
+    robots = dataclasses.replace(scenario.robots, initial_positions=tuple(values))
+    return dataclasses.replace(scenario, robots=robots)
+
+
+class ActuatorNode(LockstepNode):
+    """One robot: consumes coverage/state, publishes its state and spray command."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        kwargs["parameter_overrides"] = with_sim_time(kwargs.get("parameter_overrides"))
+        # The node name carries the robot id; read it before the node exists.
+        robot_id = _robot_id_override(kwargs)
+        super().__init__(f"actuator_{robot_id}" if robot_id is not None else "actuator", **kwargs)
+        scenario = declare_scenario(self)
+        options = declare(
+            self,
+            (
+                ROBOT_ID_SPEC,
+                INITIAL_POSITION_SPEC,
+                DUPLICATE_CHECK_SPEC,
+                TIMEOUT_SPEC,
+                STARTUP_TIMEOUT_SPEC,
+            ),
+        )
+        self.robot_id = int(options[ROBOT_ID_SPEC.name])
+        self.scenario = _placed(
+            scenario, self.robot_id, tuple(options[INITIAL_POSITION_SPEC.name])
+        )
+        self.timeout = float(options[TIMEOUT_SPEC.name])
+        self.startup_timeout = float(options[STARTUP_TIMEOUT_SPEC.name])
+        self.duplicate_check = float(options[DUPLICATE_CHECK_SPEC.name])
+        self.core = ActuatorStep(self.scenario, self.robot_id)
+        self.dt_ns = step_nanoseconds(self.scenario.field.dt)
+        self.last_step = self.scenario.n_steps
+        self.state_topic = f"actuator_{self.robot_id}/state"
+        self.state_publisher = self.create_publisher(ActuatorState, self.state_topic, LOCKSTEP)
+        self.spray_publisher = self.create_publisher(
+            SprayCommand, f"actuator_{self.robot_id}/spray", LOCKSTEP
+        )
+        self.create_subscription(CoverageState, "coverage/state", self._on_coverage, LOCKSTEP)
+        self.announced = False
+        self.started = False
+        self.steady_timer(0.02, self._tick)
+        if self.duplicate_check == 0:
+            self._announce()
+
+    def _announce(self) -> None:
+        self.announced = True
+        self.progressed()
+        self.state_publisher.publish(actuator_state_msg(self.core.state(), self.dt_ns))
+
+    def _on_coverage(self, message: CoverageState) -> None:
+        if not self.announced or self.finished:
+            return
+        try:
+            snapshot = coverage_snapshot(message, self.scenario.field.dt)
+        except MessageError as err:
+            self.reject("coverage/state", err)
+            return
+        step = self.core.step
+        if snapshot.step != step:
+            if snapshot.step > step:
+                self.reject("coverage/state", MessageError(f"step {snapshot.step} while at {step}"))
+            return
+        self.started = True
+        try:
+            cell = snapshot.cell(self.robot_id)
+        except KeyError:
+            self.finish(EXIT_FAILED, f"the coordinator declared robot {self.robot_id} lost")
+            return
+        command = self.core.control(step, cell.centroid, cell.mass, cell.mean)
+        self.spray_publisher.publish(spray_command_msg(command, self.dt_ns))
+        self.progressed()
+        if step >= self.last_step:
+            self.finish(reason=f"run complete at step {step}")
+            return
+        self.state_publisher.publish(actuator_state_msg(self.core.advance(), self.dt_ns))
+
+    def _tick(self) -> None:
+        if self.finished:
+            return
+        if not self.announced:
+            if self.count_publishers(self.state_topic) > 1:
+                self.finish(
+                    EXIT_BAD_PARAMETER,
+                    f"robot_id = {self.robot_id} is already used by another actuator node "
+                    f"(two publishers on {self.state_topic}); allowed: one node per robot id",
+                )
+            elif self.waited() > self.duplicate_check:
+                self._announce()
+            return
+        limit = UPSTREAM_TIMEOUTS * self.timeout if self.started else self.startup_timeout
+        if self.waited() > limit:
+            self.finish(EXIT_FAILED, f"no CoverageState for step {self.core.step} within {limit} s")
+
+
+def _robot_id_override(kwargs: dict[str, Any]) -> int | None:
+    """The robot id given in the constructor's parameter overrides, if any."""
+    for parameter in kwargs.get("parameter_overrides", ()):
+        if parameter.name == ROBOT_ID_SPEC.name and isinstance(parameter.value, int):
+            return int(parameter.value)
+    return None
+
+
+main = main_for(ActuatorNode)

@@ -1,0 +1,73 @@
+"""Build the fodiff nodes of a scenario, to spin in one process or to start as processes.
+
+A scenario reaches every node as ROS parameters: in one process as parameter overrides, in
+separate processes as the same YAML parameter file, so every layout builds the same core
+objects from the same values.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+from fodiff_actuator.actuator_node import ActuatorNode
+from fodiff_coordinator.coordinator_node import CoordinatorNode
+from fodiff_core.scenario import Scenario
+from fodiff_field.field_node import FieldNode
+from fodiff_ros.lockstep_node import LockstepNode
+from rclpy.context import Context
+from rclpy.parameter import Parameter
+
+
+def overrides(values: Mapping[str, Any]) -> list[Parameter]:
+    """ROS parameters of a flat name -> value mapping (tuples become lists)."""
+    return [
+        Parameter(name, value=list(value) if isinstance(value, tuple) else value)
+        for name, value in values.items()
+    ]
+
+
+def build_nodes(
+    scenario: Scenario,
+    context: Context | None = None,
+    *,
+    node_options: Mapping[str, Any] | None = None,
+    robots: Sequence[int] | None = None,
+) -> list[LockstepNode]:
+    """The field, the coordinator and one actuator per robot of ``scenario``.
+
+    Args:
+        scenario: What to run.
+        context: The rclpy context the nodes live in (None: the default one).
+        node_options: Extra node parameters given to every node (e.g. ``lockstep.timeout``);
+            only the ones a node declares are used by it.
+        robots: The robot ids to create actuators for (default: all of them).
+    """
+    shared = overrides(scenario.to_parameters())
+    extra = dict(node_options or {})
+    field = FieldNode(
+        context=context,
+        parameter_overrides=shared + overrides(_only(extra, FIELD_OPTIONS)),
+    )
+    coordinator = CoordinatorNode(
+        context=context,
+        parameter_overrides=shared + overrides(_only(extra, COMMON_OPTIONS)),
+    )
+    actuators = [
+        ActuatorNode(
+            context=context,
+            parameter_overrides=shared
+            + overrides({"robot_id": robot_id, "duplicate_check": 0.0})
+            + overrides(_only(extra, COMMON_OPTIONS)),
+        )
+        for robot_id in (range(scenario.robots.count) if robots is None else robots)
+    ]
+    return [field, coordinator, *actuators]
+
+
+COMMON_OPTIONS = ("lockstep.timeout", "lockstep.startup_timeout")
+FIELD_OPTIONS = (*COMMON_OPTIONS, "realtime_factor", "image_every")
+
+
+def _only(values: Mapping[str, Any], names: Sequence[str]) -> dict[str, Any]:
+    return {name: value for name, value in values.items() if name in names}

@@ -1,0 +1,213 @@
+"""Run a scenario on the ROS graph: all nodes in one process, or one process per node.
+
+Both layouts end with the monitor's ``RunResult`` (the headless driver's type, so the three
+ways of running compare number for number) and, if asked, an MCAP bag of every topic. Only
+processes this module started are ever signalled, by their PID.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import rclpy
+from fodiff_core.driver import RunResult
+from fodiff_core.scenario import Scenario, scenario_yaml
+from fodiff_core.system import FieldSnapshot
+from fodiff_ros.executors import make_executor
+from rclpy.context import Context
+from rclpy.node import Node
+
+from fodiff_bringup.graph import build_nodes
+from fodiff_bringup.monitor import MonitorNode
+from fodiff_bringup.recorder import RecorderNode
+
+Progress = Callable[[FieldSnapshot], None]
+
+# Wall seconds the processes get to end by themselves after the run, or after a SIGINT.
+STOP_GRACE = 10.0
+
+
+@dataclass
+class Outcome:
+    """How a run on the graph ended."""
+
+    result: RunResult
+    complete: bool  # every step of the scenario was recorded
+    failures: list[str] = field(default_factory=list)  # one line per node that failed
+    wall_seconds: float = 0.0
+
+    @property
+    def exit_code(self) -> int:
+        """0 when every node succeeded and the run is complete."""
+        return 0 if self.complete and not self.failures else 1
+
+
+def repo_root() -> Path:
+    """The checkout holding ``scripts/`` (env.sh exports it as FODIFF_ROOT)."""
+    return Path(os.environ.get("FODIFF_ROOT") or Path(__file__).resolve().parents[4])
+
+
+class _Session:
+    """One rclpy context with the monitor and, optionally, the recorder in it."""
+
+    def __init__(self, scenario: Scenario, bag: Path | None, progress: Progress | None) -> None:
+        self.context = Context()
+        rclpy.init(context=self.context)
+        self.executor = make_executor(self.context)
+        self.nodes: list[Node] = []
+        self.monitor = self.add(MonitorNode(scenario, progress, context=self.context))
+        self.recorder = self.add(RecorderNode(bag, context=self.context)) if bag else None
+
+    def add(self, node: Any) -> Any:
+        self.nodes.append(node)
+        self.executor.add_node(node)
+        return node
+
+    def spin_until(self, done: Callable[[], bool], deadline: float) -> None:
+        while not done() and time.monotonic() < deadline:
+            self.executor.spin_once(timeout_sec=0.05)
+
+    def close(self) -> None:
+        if self.recorder is not None:
+            self.recorder.close()
+        self.executor.shutdown()
+        for node in self.nodes:
+            node.destroy_node()
+        self.context.try_shutdown()
+
+
+def run_in_process(
+    scenario: Scenario,
+    *,
+    bag: Path | None = None,
+    node_options: Mapping[str, Any] | None = None,
+    progress: Progress | None = None,
+    wall_timeout: float = 3600.0,
+) -> Outcome:
+    """All nodes, the monitor and the recorder in one process and one executor."""
+    started = time.monotonic()
+    session = _Session(scenario, bag, progress)
+    try:
+        graph = [session.add(node) for node in build_nodes(
+            scenario, session.context, node_options=node_options
+        )]
+
+        def over() -> bool:
+            failed = any(node.finished and node.exit_code for node in graph)
+            return failed or (all(node.finished for node in graph) and session.monitor.steps.complete)
+
+        session.spin_until(over, started + wall_timeout)
+        failures = [
+            f"{node.get_name()} exited with code {node.exit_code}"
+            for node in graph
+            if node.finished and node.exit_code
+        ]
+        return Outcome(
+            session.monitor.steps.result(),
+            session.monitor.steps.complete,
+            failures,
+            time.monotonic() - started,
+        )
+    finally:
+        session.close()
+
+
+def node_commands(
+    parameter_file: Path, robots: Sequence[int], ros_arguments: Sequence[str] = ()
+) -> dict[str, list[str]]:
+    """The entry-script command line of every node, by node name."""
+    scripts = repo_root() / "scripts"
+    base = ["--params", str(parameter_file)]
+    extra = ["--ros-args", *ros_arguments] if ros_arguments else []
+    commands = {
+        "field": [sys.executable, str(scripts / "run_field.py"), *base, *extra],
+        "coordinator": [sys.executable, str(scripts / "run_coordinator.py"), *base, *extra],
+    }
+    for robot_id in robots:
+        commands[f"actuator_{robot_id}"] = [
+            sys.executable, str(scripts / "run_actuator.py"), "--id", str(robot_id), *base, *extra
+        ]
+    return commands
+
+
+def run_processes(
+    scenario: Scenario,
+    *,
+    bag: Path | None = None,
+    ros_arguments: Sequence[str] = (),
+    progress: Progress | None = None,
+    wall_timeout: float = 3600.0,
+    order: Sequence[str] | None = None,
+    start_delay: float = 0.0,
+) -> Outcome:
+    """Every node in its own process (through the entry scripts), monitored from here.
+
+    Args:
+        scenario: What to run; it reaches the processes as a parameter file.
+        bag: Where to record (None: no bag).
+        ros_arguments: Extra ``--ros-args`` for every node, e.g. ``-p lockstep.timeout:=3.0``.
+        progress: Called with every FieldState.
+        wall_timeout: Longest wall time of the whole run.
+        order: Node names in start order (default: field, coordinator, actuators).
+        start_delay: Wall seconds between two process starts.
+    """
+    started = time.monotonic()
+    with tempfile.TemporaryDirectory(prefix="fodiff-") as scratch:
+        parameter_file = Path(scratch) / "scenario.yaml"
+        parameter_file.write_text(scenario_yaml(scenario), encoding="utf-8")
+        commands = node_commands(parameter_file, range(scenario.robots.count), ros_arguments)
+        session = _Session(scenario, bag, progress)
+        processes: dict[str, subprocess.Popen[bytes]] = {}
+        try:
+            for name in order or list(commands):
+                processes[name] = subprocess.Popen(commands[name])
+                time.sleep(start_delay)
+
+            def over() -> bool:
+                codes = [process.poll() for process in processes.values()]
+                return any(code not in (None, 0) for code in codes) or (
+                    all(code == 0 for code in codes) and session.monitor.steps.complete
+                )
+
+            session.spin_until(over, started + wall_timeout)
+        finally:
+            _stop(processes)
+            session.close()
+        failures = [
+            f"{name} exited with code {process.returncode}"
+            for name, process in processes.items()
+            if process.returncode != 0
+        ]
+        return Outcome(
+            session.monitor.steps.result(),
+            session.monitor.steps.complete,
+            failures,
+            time.monotonic() - started,
+        )
+
+
+def _stop(processes: Mapping[str, subprocess.Popen[bytes]]) -> None:
+    """End the processes we started: let them finish, then SIGINT, then SIGKILL, by PID."""
+    deadline = time.monotonic() + STOP_GRACE
+    for signal_to_send in (None, signal.SIGINT, signal.SIGKILL):
+        for process in processes.values():
+            if process.poll() is None and signal_to_send is not None:
+                process.send_signal(signal_to_send)
+        for process in processes.values():
+            remaining = max(0.1, deadline - time.monotonic())
+            try:
+                process.wait(timeout=remaining)
+            except subprocess.TimeoutExpired:
+                pass
+        if all(process.poll() is not None for process in processes.values()):
+            return
+        deadline = time.monotonic() + STOP_GRACE

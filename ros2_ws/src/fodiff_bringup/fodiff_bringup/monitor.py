@@ -1,0 +1,152 @@
+"""Watch a running graph: collect every lockstep message into the core's time series.
+
+The monitor subscribes to the lockstep topics like any other node and turns the messages into
+the same snapshots the nodes exchange, so a graph's run ends as a ``RunResult``, the very
+object the headless driver returns (and can be compared with it number for number).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from functools import partial
+from typing import Any
+
+from fodiff_core.driver import RunResult, SeriesRecorder
+from fodiff_core.scenario import Scenario
+from fodiff_core.system import (
+    ActuatorSnapshot,
+    CoverageSnapshot,
+    FieldSnapshot,
+    SprayCommandData,
+)
+from fodiff_msgs.msg import ActuatorState, CoverageState, FieldState, SprayCommand
+from fodiff_ros.convert import (
+    actuator_snapshot,
+    coverage_snapshot,
+    field_snapshot,
+    spray_command_data,
+)
+from fodiff_ros.errors import MessageError
+from fodiff_ros.lockstep_node import LockstepNode
+from fodiff_ros.qos import LOCKSTEP
+
+Progress = Callable[[FieldSnapshot], None]
+
+
+class StepAssembler:
+    """Gathers the four messages of each step; records a step once all of it is in.
+
+    Robot state k arrives before or after FieldState(k) depending on timing, so every part
+    is held by step until the step is complete (a lost robot is simply absent).
+    """
+
+    def __init__(self, scenario: Scenario) -> None:
+        self.scenario = scenario
+        self.recorder = SeriesRecorder(scenario.n_steps, scenario.robots.count)
+        self.fields: dict[int, FieldSnapshot] = {}
+        self.coverage: dict[int, CoverageSnapshot] = {}
+        self.robots: dict[int, dict[int, ActuatorSnapshot]] = {}
+        self.commands: dict[int, dict[int, SprayCommandData]] = {}
+        self.recorded = -1
+
+    def add_field(self, snapshot: FieldSnapshot) -> None:
+        self.fields[snapshot.step] = snapshot
+        self._record_ready()
+
+    def add_coverage(self, snapshot: CoverageSnapshot) -> None:
+        self.coverage[snapshot.step] = snapshot
+        self._record_ready()
+
+    def add_robot(self, snapshot: ActuatorSnapshot) -> None:
+        self.robots.setdefault(snapshot.step, {})[snapshot.robot_id] = snapshot
+        self._record_ready()
+
+    def add_command(self, data: SprayCommandData) -> None:
+        self.commands.setdefault(data.step, {})[data.robot_id] = data
+        self._record_ready()
+
+    def _record_ready(self) -> None:
+        while True:
+            step = self.recorded + 1
+            coverage = self.coverage.get(step)
+            if step not in self.fields or coverage is None:
+                return
+            ids = [cell.robot_id for cell in coverage.cells]
+            robots = self.robots.get(step, {})
+            commands = self.commands.get(step, {})
+            if not (set(ids) <= set(robots) and set(ids) <= set(commands)):
+                return
+            self.recorder.record(
+                self.fields.pop(step),
+                [robots[i] for i in ids],
+                self.coverage.pop(step),
+                [commands[i] for i in ids],
+            )
+            self.robots.pop(step, None)
+            self.commands.pop(step, None)
+            self.recorded = step
+
+    @property
+    def complete(self) -> bool:
+        """True once the last step of the run is recorded."""
+        return self.recorded >= self.scenario.n_steps
+
+    def result(self) -> RunResult:
+        """The time series recorded so far (rows past ``recorded`` stay zero)."""
+        return self.recorder.result(self.scenario)
+
+
+class MonitorNode(LockstepNode):
+    """Subscribes to every lockstep topic and assembles the run's time series."""
+
+    def __init__(
+        self, scenario: Scenario, progress: Progress | None = None, **kwargs: Any
+    ) -> None:
+        super().__init__("fodiff_monitor", **kwargs)
+        self.scenario = scenario
+        self.steps = StepAssembler(scenario)
+        self.progress = progress
+        self.create_subscription(FieldState, "field/state", self._on_field, LOCKSTEP)
+        self.create_subscription(CoverageState, "coverage/state", self._on_coverage, LOCKSTEP)
+        for robot_id in range(scenario.robots.count):
+            self.create_subscription(
+                ActuatorState,
+                f"actuator_{robot_id}/state",
+                partial(self._on_robot, robot_id),
+                LOCKSTEP,
+            )
+            self.create_subscription(
+                SprayCommand,
+                f"actuator_{robot_id}/spray",
+                partial(self._on_command, robot_id),
+                LOCKSTEP,
+            )
+
+    def _on_field(self, message: FieldState) -> None:
+        settings = self.scenario.field
+        try:
+            snapshot = field_snapshot(message, settings.nx, settings.ny, settings.dt)
+        except MessageError as err:
+            self.reject("field/state", err)
+            return
+        self.steps.add_field(snapshot)
+        if self.progress is not None:
+            self.progress(snapshot)
+
+    def _on_coverage(self, message: CoverageState) -> None:
+        try:
+            self.steps.add_coverage(coverage_snapshot(message, self.scenario.field.dt))
+        except MessageError as err:
+            self.reject("coverage/state", err)
+
+    def _on_robot(self, robot_id: int, message: ActuatorState) -> None:
+        try:
+            self.steps.add_robot(actuator_snapshot(message, robot_id))
+        except MessageError as err:
+            self.reject(f"actuator_{robot_id}/state", err)
+
+    def _on_command(self, robot_id: int, message: SprayCommand) -> None:
+        try:
+            self.steps.add_command(spray_command_data(message, robot_id))
+        except MessageError as err:
+            self.reject(f"actuator_{robot_id}/spray", err)

@@ -1,0 +1,124 @@
+"""Record every topic of the graph to an MCAP bag (rosbag2 layout), as raw CDR bytes.
+
+The PyPI environment has no rosbag2, so the recorder subscribes with ``raw=True`` and writes
+the bytes as they came with the rosbags library (MCAP storage). New topics are picked up as
+they appear; each is subscribed with its publisher's durability so transient-local topics
+deliver what was published before the match. Messages are stamped with simulated time (the
+latest /clock), which makes a bag replayable on simulated time and the same for any
+process layout. A bag is never overwritten.
+"""
+
+from __future__ import annotations
+
+import importlib
+from pathlib import Path
+from typing import Any
+
+from ament_index_python.packages import get_package_share_directory
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
+from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.rosbag2.writer import Connection
+from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+from rosbags.typesys.store import Typestore
+from rosgraph_msgs.msg import Clock
+
+DISCOVERY_PERIOD = 0.25  # wall seconds between looks for new topics
+
+
+def fodiff_typestore() -> Typestore:
+    """The Kilted typestore plus the fodiff_msgs definitions installed with the workspace."""
+    store = get_typestore(Stores.ROS2_KILTED)
+    definitions: dict[str, Any] = {}
+    for path in sorted(Path(get_package_share_directory("fodiff_msgs"), "msg").glob("*.msg")):
+        definitions.update(
+            get_types_from_msg(path.read_text(encoding="utf-8"), f"fodiff_msgs/msg/{path.stem}")
+        )
+    store.register(definitions)
+    return store
+
+
+def message_class(type_name: str) -> Any:
+    """The rclpy message class of ``pkg/msg/Type``."""
+    package, kind, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{package}.{kind}"), name)
+
+
+class RecorderNode(Node):
+    """Writes every message on every topic to a new MCAP bag at ``path``."""
+
+    def __init__(self, path: str | Path, **kwargs: Any) -> None:
+        super().__init__("fodiff_recorder", **kwargs)
+        self.path = Path(path)
+        self.typestore = fodiff_typestore()
+        self.writer: Writer | None = Writer(
+            self.path, version=9, storage_plugin=StoragePlugin.MCAP
+        )
+        self.writer.open()
+        self.connections: dict[str, Connection] = {}
+        self.counts: dict[str, int] = {}
+        self.skipped: set[str] = set()
+        self.sim_time_ns = 0
+        self._subscriptions: list[Any] = []
+        self.discover()
+        self.create_timer(DISCOVERY_PERIOD, self.discover)
+
+    def discover(self) -> None:
+        """Subscribe to every topic not yet recorded."""
+        if self.writer is None:
+            return
+        for topic, types in self.get_topic_names_and_types():
+            if topic in self.connections or topic in self.skipped:
+                continue
+            type_name = types[0]
+            if type_name not in self.typestore.types:
+                self.skipped.add(topic)
+                self.get_logger().warning(f"not recording {topic}: unknown type {type_name}")
+                continue
+            publishers = self.get_publishers_info_by_topic(topic)
+            if not publishers:
+                continue  # only subscribers so far: the offered QoS is unknown yet
+            durability = (
+                DurabilityPolicy.TRANSIENT_LOCAL
+                if all(p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL
+                       for p in publishers)
+                else DurabilityPolicy.VOLATILE
+            )
+            qos = QoSProfile(
+                history=HistoryPolicy.KEEP_LAST,
+                depth=1000,
+                reliability=ReliabilityPolicy.RELIABLE,
+                durability=durability,
+            )
+            self.connections[topic] = self.writer.add_connection(
+                topic, type_name, typestore=self.typestore
+            )
+            self.counts[topic] = 0
+            on_message = self._on_clock if topic == "/clock" else self._on_message
+            self._subscriptions.append(
+                self.create_subscription(
+                    message_class(type_name),
+                    topic,
+                    lambda data, topic=topic: on_message(topic, data),
+                    qos,
+                    raw=True,
+                )
+            )
+
+    def _on_clock(self, topic: str, data: bytes) -> None:
+        clock = deserialize_message(data, Clock).clock
+        self.sim_time_ns = max(self.sim_time_ns, clock.sec * 1_000_000_000 + clock.nanosec)
+        self._on_message(topic, data)
+
+    def _on_message(self, topic: str, data: bytes) -> None:
+        if self.writer is None:
+            return  # closed: the run is over
+        self.writer.write(self.connections[topic], self.sim_time_ns, data)
+        self.counts[topic] += 1
+
+    def close(self) -> None:
+        """Finish the bag (metadata.yaml); the bag is whole after this."""
+        if self.writer is not None:
+            self.writer.close()
+            self.writer = None

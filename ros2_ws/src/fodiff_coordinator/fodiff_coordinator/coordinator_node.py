@@ -1,0 +1,145 @@
+"""The coordinator node: partitions the sensors among the robots (sections 3.2, 4.1, 4.5).
+
+Once it holds FieldState(k) and ActuatorState(k) of every live robot, it computes the cells
+of the robots' positions at t_k, their masses and mean concentrations, refreshes the Lloyd
+centroids on coverage steps, and publishes CoverageState(k), plus a MarkerArray every
+``cvt_period``. A robot whose ActuatorState(k) does not come within ``lockstep.timeout`` is
+declared lost. The numerics are fodiff_core's CoordinatorStep; this node only translates.
+"""
+
+from __future__ import annotations
+
+from functools import partial
+from typing import Any
+
+from fodiff_core.system import ActuatorSnapshot, CoordinatorStep, FieldSnapshot
+from fodiff_msgs.msg import ActuatorState, CoverageState, FieldState
+from fodiff_ros.convert import (
+    actuator_snapshot,
+    coverage_state_msg,
+    field_snapshot,
+    step_nanoseconds,
+)
+from fodiff_ros.errors import MessageError
+from fodiff_ros.lockstep_node import (
+    EXIT_FAILED,
+    STARTUP_TIMEOUT_SPEC,
+    TIMEOUT_SPEC,
+    UPSTREAM_TIMEOUTS,
+    LockstepNode,
+    with_sim_time,
+)
+from fodiff_ros.parameters import declare, declare_scenario
+from fodiff_ros.qos import LATEST, LOCKSTEP
+from fodiff_ros.runner import main_for
+from visualization_msgs.msg import MarkerArray
+
+from fodiff_coordinator.markers import coverage_markers
+
+
+class CoordinatorNode(LockstepNode):
+    """Turns FieldState(k) and the robots' ActuatorState(k) into CoverageState(k)."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        kwargs["parameter_overrides"] = with_sim_time(kwargs.get("parameter_overrides"))
+        super().__init__("coordinator", **kwargs)
+        self.scenario = declare_scenario(self)
+        options = declare(self, (TIMEOUT_SPEC, STARTUP_TIMEOUT_SPEC))
+        self.timeout = float(options[TIMEOUT_SPEC.name])
+        self.startup_timeout = float(options[STARTUP_TIMEOUT_SPEC.name])
+        self.core = CoordinatorStep(self.scenario)
+        self.dt_ns = step_nanoseconds(self.scenario.field.dt)
+        self.last_step = self.scenario.n_steps
+        self.live = set(range(self.scenario.robots.count))
+        self.fields: dict[int, FieldSnapshot] = {}
+        self.positions: dict[int, dict[int, ActuatorSnapshot]] = {}
+        self.started = False
+
+        self.coverage_publisher = self.create_publisher(CoverageState, "coverage/state", LOCKSTEP)
+        self.marker_publisher = self.create_publisher(MarkerArray, "coverage/markers", LATEST)
+        self.create_subscription(FieldState, "field/state", self._on_field, LOCKSTEP)
+        for robot_id in sorted(self.live):
+            self.create_subscription(
+                ActuatorState,
+                f"actuator_{robot_id}/state",
+                partial(self._on_actuator, robot_id),
+                LOCKSTEP,
+            )
+        self.steady_timer(0.02, self._tick)
+
+    def _on_field(self, message: FieldState) -> None:
+        settings = self.scenario.field
+        try:
+            snapshot = field_snapshot(message, settings.nx, settings.ny, settings.dt)
+        except MessageError as err:
+            self.reject("field/state", err)
+            return
+        if snapshot.step < self.core.step or snapshot.step in self.fields:
+            return  # already handled (a repeat delivered late)
+        self.fields[snapshot.step] = snapshot
+        self.started = True
+        self.progressed()
+        self._compute_ready()
+
+    def _on_actuator(self, robot_id: int, message: ActuatorState) -> None:
+        topic = f"actuator_{robot_id}/state"
+        try:
+            snapshot = actuator_snapshot(message, robot_id)
+        except MessageError as err:
+            self.reject(topic, err)
+            return
+        if robot_id not in self.live or snapshot.step < self.core.step:
+            return
+        self.positions.setdefault(snapshot.step, {}).setdefault(robot_id, snapshot)
+        self._compute_ready()
+
+    def _compute_ready(self) -> None:
+        while not self.finished:
+            step = self.core.step
+            field = self.fields.get(step)
+            positions = self.positions.get(step, {})
+            if field is None or not self.live.issubset(positions):
+                return
+            self._compute(step, field, positions)
+
+    def _compute(
+        self, step: int, field: FieldSnapshot, positions: dict[int, ActuatorSnapshot]
+    ) -> None:
+        live_positions = {i: positions[i].position for i in sorted(self.live)}
+        snapshot = self.core.update(step, field.sensors, live_positions)
+        self.coverage_publisher.publish(coverage_state_msg(snapshot, self.dt_ns))
+        if snapshot.refreshed or step % self.scenario.cvt_steps == 0:
+            self.marker_publisher.publish(coverage_markers(snapshot, live_positions, self.dt_ns))
+        del self.fields[step]
+        self.positions.pop(step, None)
+        self.progressed()
+        if step >= self.last_step:
+            self.finish(reason=f"run complete at step {step}")
+
+    def _tick(self) -> None:
+        if self.finished:
+            return
+        step = self.core.step
+        if step not in self.fields:
+            # The field itself waits up to one timeout for the robots before it moves on.
+            limit = UPSTREAM_TIMEOUTS * self.timeout if self.started else self.startup_timeout
+            if self.waited() > limit:
+                self.finish(EXIT_FAILED, f"no FieldState for step {step} within {limit} s")
+            return
+        limit = self.timeout  # counted from FieldState(k)'s arrival
+        if self.waited() <= limit:
+            return
+        held = self.positions.get(step, {})
+        for robot_id in sorted(self.live - set(held)):
+            self.get_logger().error(
+                f"robot {robot_id} sent no ActuatorState for step {step} within {limit} s: "
+                "declared lost, the run goes on"
+            )
+            self.live.discard(robot_id)
+        if not self.live:
+            self.finish(EXIT_FAILED, "every robot is lost")
+            return
+        self._compute_ready()
+
+
+main = main_for(CoordinatorNode)

@@ -1,0 +1,188 @@
+"""The field node: owns simulated time and integrates the PDE (eq. 10) in lockstep.
+
+Per step k (DESIGN.md's lockstep protocol): publish ``/clock = t_k`` and FieldState(k); wait
+until every live robot's SprayCommand(k) is in (bounded by ``lockstep.timeout``; a robot that
+misses it is declared lost); apply the sprays and advance to ``t_{k+1}``. Before step 0 it
+waits (bounded) until the coordinator and every expected robot are discovered, so processes
+may start in any order. The numerics are fodiff_core's FieldStep; this node only translates.
+"""
+
+from __future__ import annotations
+
+import time
+from enum import Enum, auto
+from functools import partial
+from typing import Any
+
+from fodiff_core.scenario import ParamSpec
+from fodiff_core.system import FieldStep, SprayCommandData
+from fodiff_msgs.msg import FieldState, SprayCommand
+from fodiff_ros.convert import field_state_msg, spray_command_data, step_nanoseconds
+from fodiff_ros.errors import MessageError
+from fodiff_ros.lockstep_node import (
+    EXIT_FAILED,
+    STARTUP_TIMEOUT_SPEC,
+    TIMEOUT_SPEC,
+    LockstepNode,
+)
+from fodiff_ros.parameters import declare, declare_scenario
+from fodiff_ros.qos import LATEST, LOCKSTEP
+from fodiff_ros.runner import main_for
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import Image
+
+from fodiff_field.image import field_image
+
+REALTIME_SPEC = ParamSpec(
+    name="realtime_factor",
+    type="float",
+    default=0.0,
+    description="pace simulated time at this multiple of wall time (1.0 = real time); "
+    "0 runs as fast as possible",
+    low=0.0,
+    high=1000.0,
+)
+IMAGE_SPEC = ParamSpec(
+    name="image_every",
+    type="int",
+    default=50,
+    description="publish field/image (sensor_msgs/Image, 32FC1, phi in density units) every "
+    "this many steps; 0 never",
+    low=0,
+    high=1_000_000,
+)
+
+
+class Phase(Enum):
+    """Where the field is in the protocol."""
+
+    DISCOVERING = auto()  # waiting for the coordinator and the robots to appear
+    PACING = auto()  # realtime_factor > 0: waiting for the wall clock to catch up
+    WAITING = auto()  # FieldState(k) is out; collecting SprayCommand(k)
+    DONE = auto()
+
+
+class FieldNode(LockstepNode):
+    """Publishes /clock and field/state; advances on the robots' spray commands."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__("field", **kwargs)
+        self.scenario = declare_scenario(self)
+        options = declare(self, (TIMEOUT_SPEC, STARTUP_TIMEOUT_SPEC, REALTIME_SPEC, IMAGE_SPEC))
+        self.timeout = float(options[TIMEOUT_SPEC.name])
+        self.startup_timeout = float(options[STARTUP_TIMEOUT_SPEC.name])
+        self.realtime_factor = float(options[REALTIME_SPEC.name])
+        self.image_every = int(options[IMAGE_SPEC.name])
+        self.core = FieldStep(self.scenario)
+        self.dt_ns = step_nanoseconds(self.scenario.field.dt)
+        self.last_step = self.scenario.n_steps
+        self.live = set(range(self.scenario.robots.count))
+        self.sprays: dict[int, SprayCommandData] = {}
+        self.lost: list[int] = []
+
+        self.clock_publisher = self.create_publisher(Clock, "/clock", LATEST)
+        self.state_publisher = self.create_publisher(FieldState, "field/state", LOCKSTEP)
+        self.image_publisher = self.create_publisher(Image, "field/image", LATEST)
+        for robot_id in sorted(self.live):
+            self.create_subscription(
+                SprayCommand,
+                f"actuator_{robot_id}/spray",
+                partial(self._on_spray, robot_id),
+                LOCKSTEP,
+            )
+        self.phase = Phase.DISCOVERING
+        self._wall_start = 0.0
+        self.steady_timer(0.002 if self.realtime_factor > 0 else 0.02, self._tick)
+
+    # --- protocol ---------------------------------------------------------------------------
+
+    def _discovered(self) -> bool:
+        if self.count_subscribers("field/state") < 1:
+            return False
+        return all(self.count_publishers(f"actuator_{i}/spray") >= 1 for i in self.live)
+
+    def _start(self) -> None:
+        missing = [i for i in sorted(self.live) if self.count_publishers(f"actuator_{i}/spray") < 1]
+        if self.count_subscribers("field/state") < 1:
+            self.finish(EXIT_FAILED, f"no coordinator appeared within {self.startup_timeout} s")
+            return
+        self._declare_lost(missing, "was not discovered before the start")
+        if not self.live and self.scenario.robots.count:
+            self.finish(EXIT_FAILED, "no robot appeared: nothing to step")
+            return
+        self.get_logger().info(
+            f"stepping {self.last_step} steps with robots {sorted(self.live)}"
+        )
+        self._wall_start = time.monotonic()
+        self._publish_or_pace()
+
+    def _publish_or_pace(self) -> None:
+        if self.realtime_factor > 0:
+            due = self._wall_start + self.core.step * self.scenario.field.dt / self.realtime_factor
+            if time.monotonic() < due:
+                self.phase = Phase.PACING
+                return
+        self._publish_state()
+
+    def _publish_state(self) -> None:
+        snapshot = self.core.state()
+        clock = Clock()
+        clock.clock.sec, clock.clock.nanosec = divmod(snapshot.step * self.dt_ns, 1_000_000_000)
+        self.clock_publisher.publish(clock)
+        self.state_publisher.publish(field_state_msg(snapshot, self.dt_ns))
+        if self.image_every and snapshot.step % self.image_every == 0:
+            self.image_publisher.publish(field_image(snapshot, self.dt_ns))
+        self.phase = Phase.WAITING
+        self.progressed()
+        self._advance_if_complete()
+
+    def _on_spray(self, robot_id: int, message: SprayCommand) -> None:
+        topic = f"actuator_{robot_id}/spray"
+        try:
+            command = spray_command_data(message, robot_id)
+        except MessageError as err:
+            self.reject(topic, err)
+            return
+        if robot_id not in self.live or command.step < self.core.step:
+            return  # a lost robot, or a repeat delivered late: not part of this step
+        if command.step > self.core.step or robot_id in self.sprays:
+            self.reject(topic, MessageError(f"unexpected command for step {command.step}"))
+            return
+        self.sprays[robot_id] = command
+        self._advance_if_complete()
+
+    def _advance_if_complete(self) -> None:
+        if self.phase is not Phase.WAITING or not self.live.issubset(self.sprays):
+            return
+        if self.core.step >= self.last_step:
+            self.phase = Phase.DONE
+            self.finish(reason=f"run complete at step {self.core.step}")
+            return
+        self.core.advance([self.sprays[i] for i in sorted(self.live)])
+        self.sprays.clear()
+        self._publish_or_pace()
+
+    def _declare_lost(self, robots: list[int], why: str) -> None:
+        for robot_id in robots:
+            self.get_logger().error(f"robot {robot_id} {why}: declared lost, the run goes on")
+            self.live.discard(robot_id)
+            self.sprays.pop(robot_id, None)
+            self.lost.append(robot_id)
+
+    def _tick(self) -> None:
+        if self.phase is Phase.DISCOVERING:
+            if self._discovered() or self.waited() > self.startup_timeout:
+                self._start()
+        elif self.phase is Phase.PACING:
+            self._publish_or_pace()
+        elif self.phase is Phase.WAITING and self.waited() > self.timeout:
+            missing = sorted(self.live - set(self.sprays))
+            self._declare_lost(missing, f"sent no spray command for step {self.core.step} "
+                               f"within {self.timeout} s")
+            if not self.live:
+                self.finish(EXIT_FAILED, "every robot is lost")
+                return
+            self._advance_if_complete()
+
+
+main = main_for(FieldNode)

@@ -1,0 +1,84 @@
+"""Declare ROS parameters from fodiff_core's parameter specs and read them back validated.
+
+Every parameter gets a ParameterDescriptor with its type, its range (where both bounds are
+finite) and a description that states units and the allowed range. Values are checked again by
+the core's ParamSpec, which also enforces open bounds that ROS ranges cannot express.
+"""
+
+from __future__ import annotations
+
+import array
+import math
+from collections.abc import Iterable
+from typing import Any
+
+from fodiff_core.errors import ParameterError
+from fodiff_core.scenario import ParamSpec, Scenario, parameter_specs
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, ParameterType
+from rclpy.exceptions import (
+    InvalidParameterTypeException,
+    InvalidParameterValueException,
+    ParameterException,
+)
+from rclpy.node import Node
+
+_ROS_TYPES = {
+    "bool": ParameterType.PARAMETER_BOOL,
+    "int": ParameterType.PARAMETER_INTEGER,
+    "float": ParameterType.PARAMETER_DOUBLE,
+    "str": ParameterType.PARAMETER_STRING,
+    "float_list": ParameterType.PARAMETER_DOUBLE_ARRAY,
+}
+
+
+def descriptor(spec: ParamSpec) -> ParameterDescriptor:
+    """Return the ROS descriptor of ``spec``: type, description, range."""
+    result = ParameterDescriptor(
+        name=spec.name,
+        type=_ROS_TYPES[spec.type],
+        description=spec.description,
+        additional_constraints=f"allowed: {spec.allowed()}",
+        read_only=True,
+    )
+    bounded = spec.low is not None and spec.high is not None
+    if bounded and spec.type == "float" and math.isfinite(spec.low) and math.isfinite(spec.high):
+        result.floating_point_range = [
+            FloatingPointRange(from_value=float(spec.low), to_value=float(spec.high), step=0.0)
+        ]
+    if bounded and spec.type == "int":
+        result.integer_range = [
+            IntegerRange(from_value=int(spec.low), to_value=int(spec.high), step=1)
+        ]
+    return result
+
+
+def _plain(value: Any) -> Any:
+    """ROS returns arrays as array.array; the core's checks take lists."""
+    return list(value) if isinstance(value, array.array) else value
+
+
+def declare(node: Node, specs: Iterable[ParamSpec]) -> dict[str, Any]:
+    """Declare every spec on ``node`` and return the values, validated by the specs.
+
+    Raises:
+        ParameterError: a value has the wrong type or lies outside its range; the message
+            names the parameter, the value and the allowed range.
+    """
+    values: dict[str, Any] = {}
+    for spec in specs:
+        default = list(spec.default) if spec.type == "float_list" else spec.default
+        try:
+            parameter = node.declare_parameter(spec.name, default, descriptor(spec))
+        except (InvalidParameterTypeException, InvalidParameterValueException) as err:
+            raise ParameterError(
+                f"{spec.name}: {err}; expected {spec.type}, allowed {spec.allowed()}"
+            ) from err
+        except ParameterException as err:
+            raise ParameterError(f"{spec.name}: {err}") from err
+        values[spec.name] = spec.check(_plain(parameter.value))
+    return values
+
+
+def declare_scenario(node: Node) -> Scenario:
+    """Declare every scenario parameter on ``node`` and build the validated Scenario."""
+    return Scenario.from_parameters(declare(node, parameter_specs()))

@@ -1,0 +1,55 @@
+"""``main()`` of a fodiff node process: init, spin until the node finishes, exit code.
+
+A bad parameter stops the process with exit code 2 and a one-line message naming the
+parameter and its allowed range; Ctrl-C or SIGTERM end it cleanly.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections.abc import Callable, Sequence
+
+import rclpy
+from fodiff_core.errors import ParameterError
+from rclpy.executors import ExternalShutdownException
+
+from fodiff_ros.executors import make_executor
+from fodiff_ros.lockstep_node import EXIT_BAD_PARAMETER, EXIT_FAILED, LockstepNode
+
+# After finishing, keep serving a moment so the last messages reach their subscribers.
+LINGER_SECONDS = 0.5
+
+
+def run_node(factory: Callable[[], LockstepNode], args: Sequence[str] | None = None) -> int:
+    """Create the node with ``factory`` and spin it until it finishes; return the exit code."""
+    try:
+        with rclpy.init(args=args):
+            try:
+                node = factory()
+            except ParameterError as err:
+                print(f"bad parameter: {err}", file=sys.stderr)
+                return EXIT_BAD_PARAMETER
+            executor = make_executor()
+            executor.add_node(node)
+            try:
+                while rclpy.ok() and not node.finished:
+                    executor.spin_once(timeout_sec=0.1)
+                linger_until = time.monotonic() + LINGER_SECONDS
+                while rclpy.ok() and time.monotonic() < linger_until:
+                    executor.spin_once(timeout_sec=0.05)
+            finally:
+                executor.shutdown()
+                node.destroy_node()
+            return node.exit_code
+    except (KeyboardInterrupt, ExternalShutdownException):
+        return EXIT_FAILED
+
+
+def main_for(factory: Callable[[], LockstepNode]) -> Callable[[], None]:
+    """A console-script ``main`` for ``factory``."""
+
+    def main() -> None:
+        sys.exit(run_node(factory, sys.argv))
+
+    return main
