@@ -66,7 +66,7 @@ def build_nodes(
 
 
 COMMON_OPTIONS = ("lockstep.timeout", "lockstep.startup_timeout")
-FIELD_OPTIONS = (*COMMON_OPTIONS, "realtime_factor", "image_every")
+FIELD_OPTIONS = (*COMMON_OPTIONS, "realtime_factor", "image_every", "lockstep.listeners")
 
 
 def _only(values: Mapping[str, Any], names: Sequence[str]) -> dict[str, Any]:

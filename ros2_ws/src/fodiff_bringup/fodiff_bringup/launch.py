@@ -23,6 +23,7 @@ from fodiff_core.driver import RunResult
 from fodiff_core.scenario import Scenario, scenario_yaml
 from fodiff_core.system import FieldSnapshot
 from fodiff_ros.executors import make_executor
+from fodiff_ros.qos import graph_topics
 from rclpy.context import Context
 from rclpy.node import Node
 
@@ -65,7 +66,18 @@ class _Session:
         self.executor = make_executor(self.context)
         self.nodes: list[Node] = []
         self.monitor = self.add(MonitorNode(scenario, progress, context=self.context))
-        self.recorder = self.add(RecorderNode(bag, context=self.context)) if bag else None
+        self.recorder = (
+            self.add(
+                RecorderNode(bag, graph_topics(scenario.robots.count), context=self.context)
+            )
+            if bag
+            else None
+        )
+
+    @property
+    def listeners(self) -> int:
+        """Subscribers of field/state this session adds (the field waits for them)."""
+        return 1 if self.recorder is None else 2
 
     def add(self, node: Any) -> Any:
         self.nodes.append(node)
@@ -97,9 +109,11 @@ def run_in_process(
     started = time.monotonic()
     session = _Session(scenario, bag, progress)
     try:
-        graph = [session.add(node) for node in build_nodes(
-            scenario, session.context, node_options=node_options
-        )]
+        options = {**(node_options or {}), "lockstep.listeners": session.listeners}
+        graph = [
+            session.add(node)
+            for node in build_nodes(scenario, session.context, node_options=options)
+        ]
 
         def over() -> bool:
             failed = any(node.finished and node.exit_code for node in graph)
@@ -164,8 +178,12 @@ def run_processes(
     with tempfile.TemporaryDirectory(prefix="fodiff-") as scratch:
         parameter_file = Path(scratch) / "scenario.yaml"
         parameter_file.write_text(scenario_yaml(scenario), encoding="utf-8")
-        commands = node_commands(parameter_file, range(scenario.robots.count), ros_arguments)
         session = _Session(scenario, bag, progress)
+        commands = node_commands(
+            parameter_file,
+            range(scenario.robots.count),
+            [*ros_arguments, "-p", f"lockstep.listeners:={session.listeners}"],
+        )
         processes: dict[str, subprocess.Popen[bytes]] = {}
         try:
             for name in order or list(commands):

@@ -10,13 +10,15 @@ process layout. A bag is never overwritten.
 
 from __future__ import annotations
 
-import importlib
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 from ament_index_python.packages import get_package_share_directory
+from fodiff_ros.qos import with_depth
+from fodiff_ros.topics import matching_qos, message_class
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import QoSProfile
 from rclpy.serialization import deserialize_message
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.rosbag2.writer import Connection
@@ -25,6 +27,7 @@ from rosbags.typesys.store import Typestore
 from rosgraph_msgs.msg import Clock
 
 DISCOVERY_PERIOD = 0.25  # wall seconds between looks for new topics
+RECORDER_DEPTH = 1000  # messages a subscription may hold while the recorder is busy
 
 
 def fodiff_typestore() -> Typestore:
@@ -39,16 +42,16 @@ def fodiff_typestore() -> Typestore:
     return store
 
 
-def message_class(type_name: str) -> Any:
-    """The rclpy message class of ``pkg/msg/Type``."""
-    package, kind, name = type_name.split("/")
-    return getattr(importlib.import_module(f"{package}.{kind}"), name)
-
-
 class RecorderNode(Node):
     """Writes every message on every topic to a new MCAP bag at ``path``."""
 
-    def __init__(self, path: str | Path, **kwargs: Any) -> None:
+    def __init__(
+        self,
+        path: str | Path,
+        topics: Mapping[str, tuple[str, QoSProfile]] | None = None,
+        **kwargs: Any,
+    ) -> None:
+        """Open the bag; subscribe at once to ``topics`` (name -> type, QoS), later to any other."""
         super().__init__("fodiff_recorder", **kwargs)
         self.path = Path(path)
         self.typestore = fodiff_typestore()
@@ -60,7 +63,9 @@ class RecorderNode(Node):
         self.counts: dict[str, int] = {}
         self.skipped: set[str] = set()
         self.sim_time_ns = 0
-        self._subscriptions: list[Any] = []
+        self._raw_subscriptions: list[Any] = []
+        for topic, (type_name, qos) in (topics or {}).items():
+            self._record(topic, type_name, with_depth(qos, RECORDER_DEPTH))
         self.discover()
         self.create_timer(DISCOVERY_PERIOD, self.discover)
 
@@ -76,35 +81,27 @@ class RecorderNode(Node):
                 self.skipped.add(topic)
                 self.get_logger().warning(f"not recording {topic}: unknown type {type_name}")
                 continue
-            publishers = self.get_publishers_info_by_topic(topic)
-            if not publishers:
+            qos = matching_qos(self, topic, depth=RECORDER_DEPTH)
+            if qos is None:
                 continue  # only subscribers so far: the offered QoS is unknown yet
-            durability = (
-                DurabilityPolicy.TRANSIENT_LOCAL
-                if all(p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL
-                       for p in publishers)
-                else DurabilityPolicy.VOLATILE
+            self._record(topic, type_name, qos)
+
+    def _record(self, topic: str, type_name: str, qos: QoSProfile) -> None:
+        assert self.writer is not None
+        self.connections[topic] = self.writer.add_connection(
+            topic, type_name, typestore=self.typestore
+        )
+        self.counts[topic] = 0
+        on_message = self._on_clock if topic == "/clock" else self._on_message
+        self._raw_subscriptions.append(
+            self.create_subscription(
+                message_class(type_name),
+                topic,
+                lambda data: on_message(topic, data),
+                qos,
+                raw=True,
             )
-            qos = QoSProfile(
-                history=HistoryPolicy.KEEP_LAST,
-                depth=1000,
-                reliability=ReliabilityPolicy.RELIABLE,
-                durability=durability,
-            )
-            self.connections[topic] = self.writer.add_connection(
-                topic, type_name, typestore=self.typestore
-            )
-            self.counts[topic] = 0
-            on_message = self._on_clock if topic == "/clock" else self._on_message
-            self._subscriptions.append(
-                self.create_subscription(
-                    message_class(type_name),
-                    topic,
-                    lambda data, topic=topic: on_message(topic, data),
-                    qos,
-                    raw=True,
-                )
-            )
+        )
 
     def _on_clock(self, topic: str, data: bytes) -> None:
         clock = deserialize_message(data, Clock).clock

@@ -42,6 +42,15 @@ REALTIME_SPEC = ParamSpec(
     low=0.0,
     high=1000.0,
 )
+LISTENERS_SPEC = ParamSpec(
+    name="lockstep.listeners",
+    type="int",
+    default=0,
+    description="subscribers of field/state besides the coordinator (recorders, monitors) to "
+    "wait for before step 0",
+    low=0,
+    high=100,
+)
 IMAGE_SPEC = ParamSpec(
     name="image_every",
     type="int",
@@ -68,11 +77,14 @@ class FieldNode(LockstepNode):
     def __init__(self, **kwargs: Any) -> None:
         super().__init__("field", **kwargs)
         self.scenario = declare_scenario(self)
-        options = declare(self, (TIMEOUT_SPEC, STARTUP_TIMEOUT_SPEC, REALTIME_SPEC, IMAGE_SPEC))
+        options = declare(
+            self, (TIMEOUT_SPEC, STARTUP_TIMEOUT_SPEC, REALTIME_SPEC, IMAGE_SPEC, LISTENERS_SPEC)
+        )
         self.timeout = float(options[TIMEOUT_SPEC.name])
         self.startup_timeout = float(options[STARTUP_TIMEOUT_SPEC.name])
         self.realtime_factor = float(options[REALTIME_SPEC.name])
         self.image_every = int(options[IMAGE_SPEC.name])
+        self.listeners = int(options[LISTENERS_SPEC.name])
         self.core = FieldStep(self.scenario)
         self.dt_ns = step_nanoseconds(self.scenario.field.dt)
         self.last_step = self.scenario.n_steps
@@ -96,14 +108,22 @@ class FieldNode(LockstepNode):
 
     # --- protocol ---------------------------------------------------------------------------
 
+    def _coordinator_discovered(self) -> bool:
+        return any(
+            info.node_name == "coordinator"
+            for info in self.get_subscriptions_info_by_topic("field/state")
+        )
+
     def _discovered(self) -> bool:
-        if self.count_subscribers("field/state") < 1:
+        if not self._coordinator_discovered():
+            return False
+        if self.count_subscribers("field/state") < 1 + self.listeners:
             return False
         return all(self.count_publishers(f"actuator_{i}/spray") >= 1 for i in self.live)
 
     def _start(self) -> None:
         missing = [i for i in sorted(self.live) if self.count_publishers(f"actuator_{i}/spray") < 1]
-        if self.count_subscribers("field/state") < 1:
+        if not self._coordinator_discovered():
             self.finish(EXIT_FAILED, f"no coordinator appeared within {self.startup_timeout} s")
             return
         self._declare_lost(missing, "was not discovered before the start")

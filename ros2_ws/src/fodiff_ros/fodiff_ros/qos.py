@@ -12,7 +12,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 LOCKSTEP = QoSProfile(
     history=HistoryPolicy.KEEP_LAST,
-    depth=16,
+    depth=64,
     reliability=ReliabilityPolicy.RELIABLE,
     durability=DurabilityPolicy.TRANSIENT_LOCAL,
 )
@@ -24,3 +24,28 @@ LATEST = QoSProfile(
     reliability=ReliabilityPolicy.RELIABLE,
     durability=DurabilityPolicy.VOLATILE,
 )
+
+
+def with_depth(qos: QoSProfile, depth: int) -> QoSProfile:
+    """``qos`` with a deeper subscriber history (recorders and monitors must not drop)."""
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST,
+        depth=max(depth, qos.depth),
+        reliability=qos.reliability,
+        durability=qos.durability,
+    )
+
+
+def graph_topics(robot_count: int) -> dict[str, tuple[str, QoSProfile]]:
+    """Every topic the fodiff graph publishes: name -> (message type, publisher QoS)."""
+    topics = {
+        "/clock": ("rosgraph_msgs/msg/Clock", LATEST),
+        "/field/state": ("fodiff_msgs/msg/FieldState", LOCKSTEP),
+        "/field/image": ("sensor_msgs/msg/Image", LATEST),
+        "/coverage/state": ("fodiff_msgs/msg/CoverageState", LOCKSTEP),
+        "/coverage/markers": ("visualization_msgs/msg/MarkerArray", LATEST),
+    }
+    for robot_id in range(robot_count):
+        topics[f"/actuator_{robot_id}/state"] = ("fodiff_msgs/msg/ActuatorState", LOCKSTEP)
+        topics[f"/actuator_{robot_id}/spray"] = ("fodiff_msgs/msg/SprayCommand", LOCKSTEP)
+    return topics

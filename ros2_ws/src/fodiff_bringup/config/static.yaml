@@ -1,0 +1,76 @@
+# fodiff scenario 'static': generated from fodiff_core.scenario.PRESETS
+# by fodiff_core.scenario.export_presets; edit the presets, not this file.
+/**:
+  ros__parameters:
+    field:
+      alpha: 0.7  # order of the tempered Caputo derivative (eq. 10), 1
+      lam: 1.0  # tempering parameter lambda (eq. 10), 1/s
+      k: 0.01  # diffusion coefficient (eq. 10), length^2/s^alpha
+      dt: 0.004  # time step, s
+      nx: 30  # grid subdivisions along x (sensors: nx-1 per row)
+      ny: 30  # grid subdivisions along y (sensors: ny-1 per column)
+      boundary:
+        left:
+          kind: "neumann"  # wall condition (section 5.1)
+          p1: 0.0  # Neumann/Robin constant P1, concentration per length
+          p2: 0.0  # Robin coefficient P2, 1 per length
+          value: 0.0  # Dirichlet value, concentration (amount per area)
+        right:
+          kind: "neumann"  # wall condition (section 5.1)
+          p1: 0.0  # Neumann/Robin constant P1, concentration per length
+          p2: 0.0  # Robin coefficient P2, 1 per length
+          value: 0.0  # Dirichlet value, concentration (amount per area)
+        bottom:
+          kind: "neumann"  # wall condition (section 5.1)
+          p1: 0.0  # Neumann/Robin constant P1, concentration per length
+          p2: 0.0  # Robin coefficient P2, 1 per length
+          value: 0.0  # Dirichlet value, concentration (amount per area)
+        top:
+          kind: "neumann"  # wall condition (section 5.1)
+          p1: 0.0  # Neumann/Robin constant P1, concentration per length
+          p2: 0.0  # Robin coefficient P2, 1 per length
+          value: 0.0  # Dirichlet value, concentration (amount per area)
+      history: "exact"  # memory of the L1 scheme: full history or sum of exponentials
+      soe_tolerance: 1.0e-09  # relative kernel error of the SOE history, 1
+      spray_shape: "gaussian"  # spray footprint g of eq. (10), unit integral
+      spray_sigma: 0.05  # standard deviation of the gaussian footprint, length
+      spray_radius: 0.05  # radius of the disc footprint, length
+      clip_negative: true  # clip phi at 0 after each step (the clipped amount is reported as wasted)
+    source:
+      kind: "static"  # point source at (x, y), on the circle of eq. (29), or none
+      amplitude: 20.0  # source strength at t = 0, amount/s
+      rate: 1.0  # decay rate of the strength, 1/s
+      x: 0.8  # static source x, length
+      y: 0.2  # static source y, length
+      cx: 0.5  # moving source: circle centre x (eq. 29), length
+      cy: 0.2  # moving source: circle centre y (eq. 29), length
+      radius: 0.3  # moving source: circle radius (eq. 29), length
+      period: 50.0  # moving source: period of one turn (eq. 29), s
+    control:
+      enabled: true  # move and spray the robots (false: uncontrolled run)
+      t_on: 1.0  # time control starts (section 5.2), s
+      cvt_period: 0.2  # period of the centroid (Lloyd) refresh, s
+      unit: "nodal"  # controller input: nodal amount h^2 phi or density phi
+      integral_method: "trapezoid"  # quadrature of the RL integrals of eqs. (20), (26)
+    motion:
+      order: "second"  # robot dynamics: second order l'' = u (eq. 17) or first order l' = u
+      hv: 1.0  # viscous coefficient h_v (eq. 18), 1/s
+      hp: 6.0  # proportional gain h_p (eq. 20), 1/s^2
+      hi: 1.0  # integral gain h_i (eq. 20), 1/s^(2+beta)
+      beta: 0.9  # order of the motion integral (eq. 20), 1
+      form: "plain"  # motion law: plain (eq. 20) or scaled by the cell mass (eq. 23)
+      max_speed: 0.0  # speed limit h_vel (eq. 15), length/s; 0 = unlimited
+      max_accel: 0.0  # acceleration limit h_acc (eq. 15), length/s^2; 0 = unlimited
+    spray:
+      hpr: 10.0  # proportional spray gain h_pr (eq. 26), 1/s
+      hir: 15.0  # integral spray gain h_ir (eq. 26), 1/s^(1+gamma)
+      gamma: 0.7  # order of the spray integral (eq. 26), 1
+      capacity: 0.0  # neutraliser each robot carries, amount; 0 = unlimited
+    coverage:
+      sensing_radius: 0.25  # sensing radius r_i of the spray law's mean (section 4.5), length
+    robots:
+      count: 4  # number of robots m
+      initial_positions: [0.33, 0.33, 0.33, 0.66, 0.66, 0.33, 0.66, 0.66]  # initial positions x0, y0, x1, y1, ... inside the unit square, length
+    run:
+      name: "static"  # scenario name written to results
+      duration: 6.0  # simulated time T (section 5.2), s

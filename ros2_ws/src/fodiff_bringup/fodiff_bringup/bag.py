@@ -1,0 +1,55 @@
+"""Read a recorded fodiff bag back into the run's time series.
+
+The bag holds the raw CDR bytes of every message; they are deserialised with rclpy into the
+very messages the nodes exchanged and assembled by the monitor's StepAssembler, so a bag
+gives back the same ``RunResult`` as the live run (and as the headless driver).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+from fodiff_core.driver import RunResult
+from fodiff_core.scenario import Scenario
+from fodiff_ros.convert import (
+    actuator_snapshot,
+    coverage_snapshot,
+    field_snapshot,
+    spray_command_data,
+)
+from fodiff_ros.topics import message_class
+from rclpy.serialization import deserialize_message
+from rosbags.rosbag2 import Reader
+
+from fodiff_bringup.monitor import StepAssembler
+
+
+def messages(path: str | Path) -> Iterator[tuple[str, int, Any]]:
+    """(topic, timestamp in ns, rclpy message) of every message in the bag, in bag order."""
+    with Reader(Path(path)) as reader:
+        classes = {
+            connection.id: message_class(connection.msgtype) for connection in reader.connections
+        }
+        for connection, timestamp, data in reader.messages():
+            yield connection.topic, timestamp, deserialize_message(data, classes[connection.id])
+
+
+def read_run(path: str | Path, scenario: Scenario) -> RunResult:
+    """The time series of the run recorded in the bag at ``path``."""
+    settings = scenario.field
+    steps = StepAssembler(scenario)
+    for topic, _, message in messages(path):
+        parts = topic.strip("/").split("/")
+        if parts == ["field", "state"]:
+            steps.add_field(field_snapshot(message, settings.nx, settings.ny, settings.dt))
+        elif parts == ["coverage", "state"]:
+            steps.add_coverage(coverage_snapshot(message, settings.dt))
+        elif len(parts) == 2 and parts[0].startswith("actuator_"):
+            robot_id = int(parts[0].removeprefix("actuator_"))
+            if parts[1] == "state":
+                steps.add_robot(actuator_snapshot(message, robot_id))
+            elif parts[1] == "spray":
+                steps.add_command(spray_command_data(message, robot_id))
+    return steps.result()

@@ -1,0 +1,181 @@
+"""``run_system``: run a whole scenario, show progress, print the paper-style table.
+
+Layouts: the ROS graph in one process (default), one process per node (``--processes``), or
+the core's headless driver (``--headless``); all three give the same numbers.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TextIO
+
+from fodiff_core import driver
+from fodiff_core.driver import RunResult, paper_table
+from fodiff_core.errors import ParameterError
+from fodiff_core.scenario import PRESETS, Scenario, load_scenario
+from fodiff_core.system import FieldSnapshot
+
+from fodiff_bringup.launch import Outcome, run_in_process, run_processes
+
+
+def scenario_from_options(options: argparse.Namespace) -> Scenario:
+    """The scenario the command line asks for (preset or file, --no-control, --duration)."""
+    scenario = load_scenario(options.scenario)
+    if options.no_control:
+        scenario = dataclasses.replace(
+            scenario, control=dataclasses.replace(scenario.control, enabled=False)
+        )
+    if options.duration is not None:
+        scenario = dataclasses.replace(
+            scenario, run=dataclasses.replace(scenario.run, duration=options.duration)
+        )
+    return scenario
+
+
+class ProgressLine:
+    """Simulated time, steps per second and amount, refreshed a few times a second."""
+
+    def __init__(self, n_steps: int, stream: TextIO = sys.stderr) -> None:
+        self.n_steps = n_steps
+        self.stream = stream
+        self.live = stream.isatty()
+        self.started = time.monotonic()
+        self.shown_at = 0.0
+        self.last_second = -1
+
+    def __call__(self, snapshot: FieldSnapshot) -> None:
+        now = time.monotonic()
+        whole_second = int(snapshot.t + 1e-9)
+        if self.live and now - self.shown_at < 0.1 and snapshot.step != self.n_steps:
+            return
+        if not self.live and whole_second == self.last_second and snapshot.step != self.n_steps:
+            return
+        self.shown_at, self.last_second = now, whole_second
+        rate = snapshot.step / max(now - self.started, 1e-9)
+        text = (
+            f"t = {snapshot.t:7.3f} s  step {snapshot.step:6d}/{self.n_steps}  "
+            f"{rate:7.0f} steps/s  amount = {snapshot.amount:.6g}"
+        )
+        self.stream.write(f"\r{text}" if self.live else f"{text}\n")
+        if self.live and snapshot.step == self.n_steps:
+            self.stream.write("\n")
+        self.stream.flush()
+
+    def headless(self, step: int, n_steps: int) -> None:
+        """The headless driver's progress hook."""
+        rate = step / max(time.monotonic() - self.started, 1e-9)
+        self.stream.write(f"step {step:6d}/{n_steps}  {rate:7.0f} steps/s\n")
+
+
+def format_table(result: RunResult) -> str:
+    """The paper's Tables 1-2 layout: amount and state L2 norm at t = 1..T s."""
+    lines = [f"{'Time (s)':>8}  {'Amount':>12}  {'Norm':>12}"]
+    lines += [f"{row.t:8.1f}  {row.amount:12.6f}  {row.l2_norm_nodal:12.6f}" for row in paper_table(result)]
+    return "\n".join(lines)
+
+
+def parser() -> argparse.ArgumentParser:
+    """The run_system command line."""
+    result = argparse.ArgumentParser(
+        prog="run_system.py",
+        description="Run a fodiff scenario on the ROS 2 graph (or headless) and print the "
+        "paper-style table of amount and state L2 norm.",
+    )
+    result.add_argument(
+        "--scenario",
+        default="static",
+        help=f"a preset ({', '.join(sorted(PRESETS))}) or a ros__parameters YAML file "
+        "(default: static)",
+    )
+    result.add_argument("--no-control", action="store_true", help="run without the robots' control")
+    layout = result.add_mutually_exclusive_group()
+    layout.add_argument("--processes", action="store_true", help="one process per node")
+    layout.add_argument(
+        "--headless", action="store_true", help="the core's headless driver, no ROS"
+    )
+    result.add_argument("--duration", type=float, help="simulated seconds (default: the scenario's)")
+    result.add_argument("--bag", type=Path, help="record every topic to this new MCAP bag folder")
+    result.add_argument("--summary-json", type=Path, help="write samples every 0.2 s to this new file")
+    result.add_argument(
+        "--realtime-factor",
+        type=float,
+        default=0.0,
+        help="pace simulated time at this multiple of wall time (default 0: as fast as possible)",
+    )
+    result.add_argument(
+        "--timeout",
+        type=float,
+        default=5.0,
+        help="lockstep.timeout: wall seconds a node waits for a message before declaring its "
+        "sender lost (default 5)",
+    )
+    return result
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line ``argv``; return the exit code."""
+    options = parser().parse_args(argv)
+    try:
+        scenario = scenario_from_options(options)
+    except (ParameterError, FileNotFoundError) as err:
+        print(f"run_system: {err}", file=sys.stderr)
+        return 2
+    for target in (options.bag, options.summary_json):
+        if target is not None and target.exists():
+            print(f"run_system: {target} exists already; not overwriting it", file=sys.stderr)
+            return 2
+    if options.headless and (options.bag or options.realtime_factor):
+        print("run_system: --headless runs without ROS: no --bag, no --realtime-factor", file=sys.stderr)
+        return 2
+    if options.bag is not None:
+        options.bag.parent.mkdir(parents=True, exist_ok=True)
+    progress = ProgressLine(scenario.n_steps)
+    layout = "headless" if options.headless else "processes" if options.processes else "one process"
+    print(
+        f"run_system: scenario {scenario.run.name!r}, control "
+        f"{'on' if scenario.control.enabled else 'off'}, {scenario.n_steps} steps, {layout}",
+        file=sys.stderr,
+    )
+    node_options = {"lockstep.timeout": options.timeout, "realtime_factor": options.realtime_factor}
+    try:
+        if options.headless:
+            outcome = Outcome(driver.run(scenario, progress=progress.headless), True)
+        elif options.processes:
+            outcome = run_processes(
+                scenario,
+                bag=options.bag,
+                progress=progress,
+                ros_arguments=[
+                    "-p", f"lockstep.timeout:={options.timeout!r}",
+                    "-p", f"realtime_factor:={options.realtime_factor!r}",
+                ],
+            )
+        else:
+            outcome = run_in_process(
+                scenario, bag=options.bag, node_options=node_options, progress=progress
+            )
+    except KeyboardInterrupt:
+        print("\nrun_system: interrupted; every node stopped, the bag is closed", file=sys.stderr)
+        return 130
+    for failure in outcome.failures:
+        print(f"run_system: {failure}", file=sys.stderr)
+    if not outcome.complete:
+        print("run_system: the run did not complete", file=sys.stderr)
+    print(format_table(outcome.result))
+    if outcome.wall_seconds:
+        print(
+            f"run_system: {scenario.n_steps} steps in {outcome.wall_seconds:.2f} s wall "
+            f"({scenario.run.duration / outcome.wall_seconds:.2f}x real time)",
+            file=sys.stderr,
+        )
+    if options.summary_json is not None and outcome.complete:
+        options.summary_json.parent.mkdir(parents=True, exist_ok=True)
+        outcome.result.to_json(options.summary_json)
+    if options.bag is not None:
+        print(f"run_system: bag written to {options.bag}", file=sys.stderr)
+    return outcome.exit_code

@@ -1,0 +1,47 @@
+"""All nodes in one process, in lockstep: the same numbers as the headless driver, bit for bit."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from conftest import assert_identical, headless, short
+from fodiff_bringup.bag import read_run
+from fodiff_bringup.launch import run_in_process
+
+pytestmark = pytest.mark.ros
+
+
+@pytest.mark.parametrize("name", ["static", "moving"])
+def test_graph_in_one_process_equals_headless_driver(name: str) -> None:
+    outcome = run_in_process(short(name), wall_timeout=120.0)
+    assert outcome.complete, outcome.failures
+    assert outcome.failures == []
+    assert_identical(outcome.result, headless(name))
+
+
+def test_control_moves_robots_and_sprays_in_the_graph() -> None:
+    # Guards the identity test against a graph that only relays zeros.
+    reference = headless("static")
+    k_on = 250
+    assert np.all(reference.spray_rates[k_on + 1 :] < 0)
+    assert not np.allclose(reference.positions[-1], reference.positions[0])
+    assert np.all(reference.spray_rates[:k_on] == 0)
+
+
+def test_bag_replays_into_the_same_time_series(tmp_path: Path) -> None:
+    bag = tmp_path / "static_bag"
+    outcome = run_in_process(short("static"), bag=bag, wall_timeout=120.0)
+    assert outcome.complete, outcome.failures
+    assert (bag / "metadata.yaml").is_file()
+    assert_identical(read_run(bag, short("static")), headless("static"))
+
+
+def test_recorder_refuses_to_overwrite_a_bag(tmp_path: Path) -> None:
+    bag = tmp_path / "bag"
+    bag.mkdir()
+    (bag / "keep.txt").write_text("user data")
+    with pytest.raises(Exception, match="exists already"):
+        run_in_process(short("static"), bag=bag, wall_timeout=30.0)
+    assert (bag / "keep.txt").read_text() == "user data"
