@@ -1,0 +1,77 @@
+"""Spray footprints (the shape g of eq. 10) and spray validation."""
+
+import math
+
+import numpy as np
+import pytest
+from fodiff_core.errors import ParameterError
+from fodiff_core.pde import SPRAY_SHAPES, Grid, Spray, SprayShape, footprint
+
+GRID = Grid(nx=30, ny=30)
+
+
+@pytest.mark.parametrize("kind", sorted(SPRAY_SHAPES))
+@pytest.mark.parametrize("position", [(0.5, 0.5), (0.0, 0.0), (0.97, 0.31), (1.0, 0.5)])
+def test_every_footprint_has_unit_discrete_integral_even_at_walls(kind, position):
+    shares = footprint(GRID, SprayShape(kind=kind), position)
+    assert shares.shape == GRID.shape
+    assert shares.sum() == pytest.approx(1.0, abs=1e-14)
+    assert (shares >= 0).all()
+
+
+def test_gaussian_footprint_has_the_requested_centre_and_width():
+    shape = SprayShape(sigma=0.07)
+    shares = footprint(GRID, shape, (0.45, 0.55))
+    x, y = np.meshgrid(GRID.x(), GRID.y())
+    assert np.sum(shares * x) == pytest.approx(0.45, abs=1e-9)
+    assert np.sum(shares * y) == pytest.approx(0.55, abs=1e-9)
+    variance = np.sum(shares * (x - 0.45) ** 2)
+    assert math.sqrt(variance) == pytest.approx(0.07, rel=1e-6)
+    density = shares / GRID.node_weights()
+    offset2 = 2 * (0.5 / 30) ** 2  # the nearest nodes are half a spacing off in x and y
+    peak = math.exp(-offset2 / (2 * 0.07**2)) / (2 * math.pi * 0.07**2)
+    assert density.max() == pytest.approx(peak, rel=1e-6)
+
+
+def test_delta_footprint_is_the_nearest_node():
+    shares = footprint(GRID, SprayShape(kind="delta"), (0.41, 0.12))  # nearest (12, 4)
+    assert shares[4, 12] == 1.0
+    assert np.count_nonzero(shares) == 1
+
+
+def test_disc_footprint_is_uniform_over_the_nodes_in_the_radius():
+    shares = footprint(GRID, SprayShape(kind="disc", radius=0.1), (0.5, 0.5))
+    density = shares / GRID.node_weights()
+    x, y = np.meshgrid(GRID.x(), GRID.y())
+    inside = (x - 0.5) ** 2 + (y - 0.5) ** 2 <= 0.1**2
+    assert np.count_nonzero(shares) == inside.sum() == 29
+    np.testing.assert_allclose(density[inside], density[inside][0])
+
+
+def test_disc_smaller_than_the_spacing_keeps_the_nearest_node():
+    shares = footprint(GRID, SprayShape(kind="disc", radius=0.001), (0.51, 0.49))
+    assert shares[15, 15] == pytest.approx(1.0)
+
+
+def test_spray_with_nan_or_positive_rate_or_outside_position_is_refused():
+    with pytest.raises(ParameterError, match=r"rate = nan is not finite"):
+        Spray(position=(0.5, 0.5), rate=float("nan"))
+    with pytest.raises(
+        ParameterError, match=r"rate = 1.0 is outside the allowed range \(-inf, 0.0"
+    ):
+        Spray(position=(0.5, 0.5), rate=1.0)
+    with pytest.raises(ParameterError, match=r"position x = nan is not finite"):
+        Spray(position=(float("nan"), 0.5), rate=-1.0)
+    with pytest.raises(ParameterError, match=r"position y = 1.5 is outside"):
+        Spray(position=(0.5, 1.5), rate=-1.0)
+
+
+def test_unknown_shape_and_bad_widths_are_refused():
+    with pytest.raises(
+        ParameterError, match=r"kind = 'square' is not one of 'delta', 'disc', 'gau"
+    ):
+        SprayShape(kind="square")
+    with pytest.raises(
+        ParameterError, match=r"sigma = 0.0 is outside the allowed range \(0.0, inf"
+    ):
+        SprayShape(sigma=0.0)
