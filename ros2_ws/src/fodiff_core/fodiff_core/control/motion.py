@@ -1,0 +1,86 @@
+"""FOPI motion law: the force of eq. (19), or its mass-scaled form of eq. (23).
+
+The law returns the force ``f = s (h_p e + h_i D^{-beta} e)`` with ``e = lbar - l`` the
+error to the centroid and ``s`` the scale of the chosen form: ``1`` for eq. (19)/(20),
+the cell mass ``M`` for eq. (23) (there ``h_p``, ``h_i`` are the paper's ``h_pro``,
+``h_int``; ``-h M (l - lbar) = h M (lbar - l)`` by linearity of the integral). The viscous
+term ``-h_v l'`` of eq. (18)/(20) is added by the dynamics order (see ``dynamics``).
+Integer PI is ``beta = 1``; P control is ``h_i = 0``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+
+import numpy as np
+
+from fodiff_core.errors import check_choice, check_real
+from fodiff_core.fractional import ExactHistory, HistoryMode, IntegralSpec, make_integral
+
+FORMS: Mapping[str, Callable[[float], float]] = MappingProxyType(
+    {
+        "mass": lambda mass: mass,  # eq. (23)
+        "plain": lambda mass: 1.0,  # eq. (19)-(20)
+    }
+)
+
+
+@dataclass(frozen=True)
+class MotionGains:
+    """Gains of the FOPI motion law (defaults: the paper's static scenario, eq. 27).
+
+    Attributes:
+        hp: proportional gain ``h_p`` (``h_pro`` in the mass form), >= 0.
+        hi: integral gain ``h_i`` (``h_int`` in the mass form), >= 0; 0 gives P control.
+        hv: viscous gain ``h_v`` of eq. (18), >= 0.
+        beta: order of the Riemann-Liouville integral, in (0, 1]; 1 gives integer PI.
+        form: ``"plain"`` (eq. 20) or ``"mass"`` (eq. 23, scaled by the cell mass).
+        method: discretisation of the integral, see ``fodiff_core.fractional.IntegralSpec``.
+        history: history mode of the integral.
+    """
+
+    hp: float = 6.0
+    hi: float = 1.0
+    hv: float = 1.0
+    beta: float = 0.9
+    form: str = "plain"
+    method: str = "trapezoid"
+    history: HistoryMode = field(default_factory=ExactHistory)
+
+    def __post_init__(self) -> None:
+        for name in ("hp", "hi", "hv"):
+            object.__setattr__(self, name, check_real(name, getattr(self, name), low=0.0))
+        object.__setattr__(
+            self, "beta", check_real("beta", self.beta, low=0.0, high=1.0, low_open=True)
+        )
+        check_choice("form", self.form, tuple(sorted(FORMS)))
+
+    @property
+    def integral_spec(self) -> IntegralSpec:
+        """The integral ``D^{-beta}`` this law uses."""
+        return IntegralSpec(order=self.beta, method=self.method, history=self.history)
+
+
+class MotionLaw:
+    """Streaming force of eq. (19)/(23) for one robot; one ``force`` call per control step."""
+
+    def __init__(self, gains: MotionGains, dt: float) -> None:
+        """Create the law; its integral's first sample is the first ``force`` call."""
+        self.gains = gains
+        self._scale = FORMS[gains.form]
+        self._integral = make_integral(gains.integral_spec, dt, shape=(2,))
+
+    @property
+    def integral(self) -> np.ndarray:
+        """The last value of ``D^{-beta}(lbar - l)`` (zeros before the first sample)."""
+        return self._integral.value
+
+    def force(self, position: np.ndarray, centroid: np.ndarray, mass: float) -> np.ndarray:
+        """Push the error ``lbar - l`` at this step and return the force ``f``."""
+        error = centroid - position
+        integral = self._integral.update(error)
+        gains = self.gains
+        force: np.ndarray = self._scale(mass) * (gains.hp * error + gains.hi * integral)
+        return force  # eq. (19) / eq. (23)
