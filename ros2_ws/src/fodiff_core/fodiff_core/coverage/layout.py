@@ -1,0 +1,162 @@
+"""Discrete CVT quantities over a fixed set of sensor points (sections 3.2, 4.1, 4.5).
+
+The sensors partition among the robots by nearest robot (eq. 11, the discrete Voronoi
+diagram of the original platform). Conventions the paper leaves open:
+
+* Ties go to the lowest robot index; a robot coincident with a lower-index one owns no point.
+* The CVT density is ``rho = max(phi, 0)`` (section 3.2 requires rho >= 0; with over-spraying
+  phi may dip below 0). Mass (eq. 12), centroid (eq. 13) and the cost H (eq. 15) all use rho,
+  so the gradient identity eq. (16), dH/dl_i = 2 M_i (l_i - centroid_i), holds for them.
+* The mean over cell ∩ sensing disc (section 4.5, the phi-bar of eq. 26) averages the raw
+  phi, negative values included: it is the measurement the spray law reacts to.
+* A cell of zero mass keeps its robot's position as centroid; the mean of an empty set is 0.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from fodiff_core.coverage import cells
+from fodiff_core.coverage.validation import as_nonnegative, as_positions, as_values
+from fodiff_core.errors import ParameterError
+
+FloatArray = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.intp]
+
+
+def _frozen(array: FloatArray) -> FloatArray:
+    array.flags.writeable = False
+    return array
+
+
+@dataclass(frozen=True, eq=False)
+class CellStats:
+    """What the coordinator reports per robot cell.
+
+    Attributes:
+        mass: ``(m,)`` eq. (12), sum of rho * area over the sensors of each cell.
+        centroid: ``(m, 2)`` eq. (13) with weights rho * area; a massless cell keeps the
+            robot's position.
+        mean: ``(m,)`` mean phi over the sensors of cell ∩ disc of radius r_i (section 4.5);
+            0 when no sensor lies in that set.
+    """
+
+    mass: FloatArray
+    centroid: FloatArray
+    mean: FloatArray
+
+    def __post_init__(self) -> None:
+        m = self.mass.shape[0]
+        if self.centroid.shape != (m, 2) or self.mean.shape != (m,):
+            raise ParameterError(
+                f"CellStats shapes disagree: mass {self.mass.shape}, "
+                f"centroid {self.centroid.shape}, mean {self.mean.shape}"
+            )
+        for array in (self.mass, self.centroid, self.mean):
+            _frozen(array)
+
+
+class SensorLayout:
+    """Sensor points in the unit square with their areas, validated and laid out once.
+
+    The coordinator builds one layout per run and calls ``cell_stats`` every step; the
+    module-level functions build a throw-away layout per call.
+
+    Args:
+        points: ``(n, 2)`` sensor positions in [0, 1]^2 (e.g. ``Grid.sensor_positions()``).
+        area: Area each sensor stands for: a scalar (uniform grid) or ``(n,)`` weights >= 0.
+    """
+
+    __slots__ = ("_area", "_points", "_x", "_y")
+
+    def __init__(self, points: npt.ArrayLike, area: npt.ArrayLike) -> None:
+        positions = as_positions("points", points, in_square=True)
+        self._points = _frozen(positions.copy())
+        self._x = _frozen(np.ascontiguousarray(positions[:, 0]))
+        self._y = _frozen(np.ascontiguousarray(positions[:, 1]))
+        self._area = _frozen(as_nonnegative("area", area, positions.shape[0]).copy())
+
+    @property
+    def points(self) -> FloatArray:
+        """``(n, 2)`` sensor positions (read-only)."""
+        return self._points
+
+    @property
+    def x(self) -> FloatArray:
+        """``(n,)`` contiguous abscissae of the sensors (read-only)."""
+        return self._x
+
+    @property
+    def y(self) -> FloatArray:
+        """``(n,)`` contiguous ordinates of the sensors (read-only)."""
+        return self._y
+
+    @property
+    def area(self) -> FloatArray:
+        """``(n,)`` area of each sensor (read-only)."""
+        return self._area
+
+    def partition(self, robots: npt.ArrayLike) -> IntArray:
+        """Index of the nearest robot per sensor (eq. 11), ties to the lowest index."""
+        labels, _ = cells.nearest(self._x, self._y, as_positions("robots", robots))
+        return labels
+
+    def weights(self, density: npt.ArrayLike) -> FloatArray:
+        """CVT weights ``max(phi, 0) * area`` per sensor (``density`` in points order)."""
+        phi = as_values("density", density, self._x.shape[0])
+        return np.maximum(phi, 0.0) * self._area
+
+    def cell_stats(
+        self, density: npt.ArrayLike, robots: npt.ArrayLike, sensing_radius: npt.ArrayLike
+    ) -> CellStats:
+        """Mass, centroid and disc mean of each robot's cell.
+
+        Args:
+            density: Concentration phi at the sensors, ``n`` values in points order
+                (any shape, read row-major).
+            robots: ``(m, 2)`` robot positions.
+            sensing_radius: r_i of section 4.5, a scalar or ``(m,)``, each >= 0.
+        """
+        phi = as_values("density", density, self._x.shape[0])
+        positions = as_positions("robots", robots)
+        radius = as_nonnegative("sensing_radius", sensing_radius, positions.shape[0])
+        labels, distance2 = cells.nearest(self._x, self._y, positions)
+        weights = np.maximum(phi, 0.0) * self._area
+        mass, centroid = cells.mass_and_centroid(weights, self._x, self._y, labels, positions)
+        mean = cells.disc_means(phi, labels, distance2, radius * radius)
+        return CellStats(mass=mass, centroid=centroid, mean=mean)
+
+    def coverage_cost(self, density: npt.ArrayLike, robots: npt.ArrayLike) -> float:
+        """H of eq. (15): sum over cells of rho * |p - l_i|^2 * area."""
+        weights = self.weights(density)
+        _, distance2 = cells.nearest(self._x, self._y, as_positions("robots", robots))
+        return cells.cost(weights, distance2)
+
+
+def partition(points: npt.ArrayLike, robots: npt.ArrayLike) -> IntArray:
+    """Index of the nearest robot per point (eq. 11), ties to the lowest index."""
+    return SensorLayout(points, 0.0).partition(robots)
+
+
+def cell_stats(
+    points: npt.ArrayLike,
+    density: npt.ArrayLike,
+    area: npt.ArrayLike,
+    robots: npt.ArrayLike,
+    sensing_radius: npt.ArrayLike,
+) -> CellStats:
+    """Mass (eq. 12), centroid (eq. 13) and disc mean (section 4.5) of each robot's cell.
+
+    See ``SensorLayout.cell_stats``; build a ``SensorLayout`` once to call it every step.
+    """
+    return SensorLayout(points, area).cell_stats(density, robots, sensing_radius)
+
+
+def coverage_cost(
+    points: npt.ArrayLike, density: npt.ArrayLike, area: npt.ArrayLike, robots: npt.ArrayLike
+) -> float:
+    """H of eq. (15): sum over cells of max(density, 0) * |p - l_i|^2 * area."""
+    return SensorLayout(points, area).coverage_cost(density, robots)
