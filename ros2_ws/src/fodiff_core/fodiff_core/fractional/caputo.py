@@ -1,0 +1,103 @@
+"""Tempered Caputo derivative by the L1 scheme, as a streaming operator."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from fodiff_core.errors import FodiffError
+
+from .convolution import make_convolution
+from .history import ExactHistory, HistoryMode
+from .samples import as_sample, check_shape
+from .weights import L1Weights
+
+FloatArray = NDArray[np.float64]
+_EXACT = ExactHistory()
+
+
+class CaputoL1:
+    """Tempered Caputo derivative ``D^{α,λ} f = e^{-λt} D^α (e^{λt} f)`` of eq. (10), by L1.
+
+    With ``d = e^{-λ dt}`` and ``x_k = f_k - d f_{k-1}``,
+    ``D f(t_n) = Σ_{k=1}^{n} W_{n-k} x_k``, ``W_m = c0 ((m+1)^{1-α} - m^{1-α}) d^m``,
+    ``c0 = dt^{-α}/Γ(2-α)``: the L1 scheme applied to ``e^{λt} f`` and multiplied by
+    ``e^{-λ t_n}``, so ``e^{λt}`` is never formed.
+
+    Protocol: the first ``update(f_0)`` sets the value at ``t_0 = 0`` (and returns zeros);
+    then, for step ``n+1``, ``D f(t_{n+1}) = c0 * f_{n+1} - memory()`` where ``memory()``
+    depends only on ``f_0 .. f_n`` (the implicit PDE step solves for ``f_{n+1}``), and
+    ``update(f_{n+1})`` commits the sample and returns that value.
+
+    Attributes:
+        c0: the weight of the newest sample, ``dt^{-α}/Γ(2-α)``.
+    """
+
+    def __init__(
+        self,
+        alpha: float,
+        dt: float,
+        lam: float = 0.0,
+        shape: tuple[int, ...] = (),
+        history: HistoryMode = _EXACT,
+    ) -> None:
+        """Build the operator.
+
+        Args:
+            alpha: order, in (0, 1).
+            dt: time step, > 0.
+            lam: tempering parameter λ, >= 0.
+            shape: shape of every sample (``()`` for scalars).
+            history: ``ExactHistory()`` (default) or ``SOEHistory(...)``.
+
+        Raises:
+            ParameterError: a parameter outside its range.
+        """
+        weights = L1Weights(alpha, dt, lam)
+        self._shape = check_shape("CaputoL1.shape", shape)
+        self._convolution = make_convolution(history, weights, self._shape)
+        self._decay = math.exp(-weights.lam * weights.dt)
+        self.c0: float = weights.scale
+        self._last: FloatArray | None = None
+        self._value = np.zeros(self._shape)
+        self._step = -1
+
+    @property
+    def step(self) -> int:
+        """Index k of the last committed sample f_k (-1 before the first update)."""
+        return self._step
+
+    @property
+    def value(self) -> FloatArray:
+        """The last value returned by ``update`` (zeros before)."""
+        return self._value.copy()
+
+    def memory(self) -> FloatArray:
+        """The history part of the next step: ``D f(t_{n+1}) = c0 f_{n+1} - memory()``.
+
+        Raises:
+            FodiffError: before the initial value f_0 was given by ``update``.
+        """
+        if self._last is None:
+            raise FodiffError("CaputoL1.memory() needs the initial value: call update(f_0) first")
+        result: FloatArray = self.c0 * self._decay * self._last - self._convolution.history()
+        return result
+
+    def update(self, sample: ArrayLike) -> FloatArray:
+        """Commit ``f_{n+1}`` (the first call: ``f_0``) and return ``D f(t_{n+1})``.
+
+        Raises:
+            ParameterError: the sample has the wrong shape or a non-finite entry.
+        """
+        value = as_sample("CaputoL1.update(sample)", sample, self._shape)
+        if self._last is None:
+            self._value = np.zeros(self._shape)
+        else:
+            # eq. (1) on e^{λt} f (the tempered derivative of eq. 10), L1 scheme
+            self._value = self.c0 * value - self.memory()
+            self._convolution.push(value - self._decay * self._last)
+        self._last = value
+        self._step += 1
+        return self._value.copy()

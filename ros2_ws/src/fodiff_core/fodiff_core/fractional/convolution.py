@@ -1,0 +1,145 @@
+"""Streaming discrete convolutions ``y_{n+1} = W_0 x_{n+1} + Σ_{k<=n} W_{n+1-k} x_k``.
+
+``history()`` is the second sum, known before ``x_{n+1}``; ``push(x_{n+1})`` commits the
+sample. The history mode (exact or sum-of-exponentials) is chosen by dispatch on its type.
+Samples are stored flat, ``(count, width)`` with ``width = max(size, 2)``, and summed by
+``np.einsum("l,lj->j")``: with at least two columns its loop adds the samples one after the
+other for every column, whatever the width (BLAS, and einsum on one column, reorder the
+sum), so an array gives bit for bit the results of its elements run as scalars.
+"""
+
+from __future__ import annotations
+
+from functools import singledispatch
+from typing import Protocol
+
+import numpy as np
+from numpy.typing import NDArray
+
+from fodiff_core.errors import ParameterError
+
+from .history import ExactHistory, SOEHistory
+from .weights import ConvolutionWeights
+
+FloatArray = NDArray[np.float64]
+_INITIAL_CAPACITY = 64
+
+
+def _flat_width(shape: tuple[int, ...]) -> tuple[int, int]:
+    """``(size, width)``: the sample size and its storage width (a zero column for size 1)."""
+    size = int(np.prod(shape, dtype=np.int64))
+    return size, max(size, 2)
+
+
+class Convolution(Protocol):
+    """A streaming convolution of samples of a fixed shape."""
+
+    def history(self) -> FloatArray:
+        """``Σ_{k=1}^{n} W_{n+1-k} x_k`` for the next output (zeros before any push)."""
+
+    def push(self, sample: FloatArray) -> None:
+        """Commit ``x_{n+1}``."""
+
+
+class ExactConvolution:
+    """Keeps every sample; ``history()`` costs O(n)."""
+
+    def __init__(self, weights: ConvolutionWeights, shape: tuple[int, ...]) -> None:
+        """Start an empty convolution with the given weights and sample shape."""
+        self._weights = weights
+        self._shape = shape
+        self._size, width = _flat_width(shape)
+        self._samples = np.zeros((_INITIAL_CAPACITY, width))
+        self._kernel = weights.exact(_INITIAL_CAPACITY + 1)
+        self._count = 0
+        self._cached: FloatArray | None = None
+
+    def history(self) -> FloatArray:
+        """Sum of the stored samples against the weights of lags ``n .. 1``."""
+        if self._cached is None:
+            n = self._count
+            history = np.einsum("i,ij->j", self._kernel[n:0:-1], self._samples[:n])
+            self._cached = history[: self._size].reshape(self._shape)
+        return self._cached
+
+    def push(self, sample: FloatArray) -> None:
+        """Store the sample, growing the buffer (and the weights) by doubling."""
+        if self._count == self._samples.shape[0]:
+            grown = np.zeros((2 * self._count, self._samples.shape[1]))
+            grown[: self._count] = self._samples
+            self._samples = grown
+            self._kernel = self._weights.exact(2 * self._count + 1)
+        self._samples[self._count, : self._size] = sample.ravel()
+        self._count += 1
+        self._cached = None
+
+
+class SOEConvolution:
+    """Exact for lags below ``weights.local``, one recursive state per exponential above."""
+
+    def __init__(
+        self, weights: ConvolutionWeights, shape: tuple[int, ...], mode: SOEHistory
+    ) -> None:
+        """Build the exponential tail of the weights for ``mode.tolerance`` and ``mode.t_max``."""
+        tail = weights.tail(mode.tolerance, mode.t_max)
+        local = weights.local
+        self._shape = shape
+        self._size, width = _flat_width(shape)
+        self._near = weights.exact(local)[1:][::-1]      # W_{local-1} .. W_1
+        self._recent = np.zeros((local - 1, width))      # x_{n-local+2} .. x_n
+        self._coefficients = tail.coefficients
+        self._ratios = tail.ratios[:, np.newaxis]
+        self._states = np.zeros((tail.ratios.size, width))
+        self._incoming = np.zeros(width)
+        self._max_lag = tail.max_lag
+        self._t_max = mode.t_max
+        self._count = 0
+        self._cached: FloatArray | None = None
+
+    def history(self) -> FloatArray:
+        """Exact near lags plus ``Σ_l c_l U_l``."""
+        if self._cached is None:
+            if self._count > self._max_lag:
+                raise ParameterError(
+                    f"SOEHistory.t_max = {self._t_max!r} is too short: the run needs lag "
+                    f"{self._count} > {self._max_lag}; raise t_max"
+                )
+            far = np.einsum("l,lj->j", self._coefficients, self._states)
+            near = np.einsum("l,lj->j", self._near, self._recent)
+            self._cached = (far + near)[: self._size].reshape(self._shape)
+        return self._cached
+
+    def push(self, sample: FloatArray) -> None:
+        """Shift the exact window; the sample leaving it enters every exponential state."""
+        flat = self._incoming
+        flat[: self._size] = sample.ravel()
+        if self._recent.shape[0]:
+            leaving = self._recent[0].copy()
+            self._recent[:-1] = self._recent[1:]
+            self._recent[-1] = flat
+        else:
+            leaving = flat
+        self._states *= self._ratios
+        self._states += leaving
+        self._count += 1
+        self._cached = None
+
+
+@singledispatch
+def make_convolution(
+    history: object, weights: ConvolutionWeights, shape: tuple[int, ...]
+) -> Convolution:
+    """Build the convolution of ``weights`` for the history mode ``history``."""
+    raise ParameterError(
+        f"history = {history!r} is not a history mode; allowed: ExactHistory(), SOEHistory(...)"
+    )
+
+
+@make_convolution.register
+def _(history: ExactHistory, weights: ConvolutionWeights, shape: tuple[int, ...]) -> Convolution:
+    return ExactConvolution(weights, shape)
+
+
+@make_convolution.register
+def _(history: SOEHistory, weights: ConvolutionWeights, shape: tuple[int, ...]) -> Convolution:
+    return SOEConvolution(weights, shape, history)

@@ -1,0 +1,118 @@
+"""Riemann-Liouville fractional integral (eq. 3) of a sampled signal.
+
+The integral terms of the FOPI controllers (eqs. 9, 20, 26) are built with ``make_integral``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.special import gamma
+
+from fodiff_core.errors import ParameterError, check_choice, check_real
+
+from .convolution import make_convolution
+from .history import ExactHistory, HistoryMode, SOEHistory
+from .samples import as_sample, check_shape
+from .weights import ConvolutionWeights, GrunwaldWeights, TrapezoidWeights
+
+FloatArray = NDArray[np.float64]
+
+#: The quadrature rules of the RL integral, by name: ``(order, dt) -> weights``.
+INTEGRAL_METHODS: Mapping[str, Callable[[float, float], ConvolutionWeights]] = MappingProxyType(
+    {"grunwald": GrunwaldWeights, "trapezoid": TrapezoidWeights}
+)
+
+
+@dataclass(frozen=True)
+class IntegralSpec:
+    """A Riemann-Liouville integral ``I^β f(t) = 1/Γ(β) ∫_0^t (t-s)^{β-1} f(s) ds`` (eq. 3).
+
+    Attributes:
+        order: β in (0, 1]; 1 is the ordinary integral.
+        method: ``"trapezoid"`` (product trapezoid, order 2; β = 1: the trapezoid rule) or
+            ``"grunwald"`` (Grünwald-Letnikov, order 1; β = 1: the backward rectangle sum).
+        history: ``ExactHistory()`` or ``SOEHistory(...)``.
+    """
+
+    order: float
+    method: str = "trapezoid"
+    history: HistoryMode = field(default_factory=ExactHistory)
+
+    def __post_init__(self) -> None:
+        check_real("IntegralSpec.order", self.order, low=0.0, high=1.0, low_open=True)
+        check_choice("IntegralSpec.method", self.method, tuple(sorted(INTEGRAL_METHODS)))
+        if not isinstance(self.history, (ExactHistory, SOEHistory)):
+            raise ParameterError(
+                f"IntegralSpec.history = {self.history!r} is not one of "
+                "ExactHistory(), SOEHistory(...)"
+            )
+
+
+class RLIntegral:
+    """Streaming RL integral: ``update(f(t_n))`` returns ``I^β f(t_n)``, the first at t_0 = 0.
+
+    The constant ``f_0`` is integrated exactly (``f_0 t^β / Γ(β+1)``) and the rest,
+    ``x_k = f_k - f_0`` (zero at t_0), by the method's convolution weights.
+    """
+
+    def __init__(self, spec: IntegralSpec, dt: float, shape: tuple[int, ...] = ()) -> None:
+        """Build the operator; see ``make_integral``."""
+        if not isinstance(spec, IntegralSpec):
+            raise ParameterError(f"spec = {spec!r} is not one of IntegralSpec")
+        weights = INTEGRAL_METHODS[spec.method](spec.order, dt)   # validates dt
+        self.spec = spec
+        self._dt = float(dt)
+        self._shape = check_shape("RLIntegral.shape", shape)
+        self._convolution = make_convolution(spec.history, weights, self._shape)
+        self._w0 = float(weights.exact(1)[0])
+        self._constant = 1.0 / float(gamma(spec.order + 1.0))
+        self._first: FloatArray | None = None
+        self._value = np.zeros(self._shape)
+        self._step = -1
+
+    @property
+    def step(self) -> int:
+        """Index n of the last sample f(t_n) (-1 before the first update)."""
+        return self._step
+
+    @property
+    def value(self) -> FloatArray:
+        """The last value returned by ``update`` (zeros before)."""
+        return self._value.copy()
+
+    def update(self, sample: ArrayLike) -> FloatArray:
+        """Push ``f(t_n)`` and return ``I^β f(t_n)`` (zeros for the first sample, t_0 = 0).
+
+        Raises:
+            ParameterError: the sample has the wrong shape or a non-finite entry.
+        """
+        value = as_sample("RLIntegral.update(sample)", sample, self._shape)
+        self._step += 1
+        if self._first is None:
+            self._first = value
+            self._value = np.zeros(self._shape)
+        else:
+            t = self._step * self._dt
+            rest = value - self._first
+            # eq. (3): I^β f_0 = f_0 t^β/Γ(β+1) exactly, plus the rule applied to f - f_0
+            self._value = (
+                self._first * (self._constant * t**self.spec.order)
+                + self._w0 * rest
+                + self._convolution.history()
+            )
+            self._convolution.push(rest)
+        return self._value.copy()
+
+
+def make_integral(spec: IntegralSpec, dt: float, shape: tuple[int, ...] = ()) -> RLIntegral:
+    """Return a streaming RL integral of ``spec.order`` for samples of ``shape`` every ``dt``.
+
+    Raises:
+        ParameterError: ``dt <= 0`` or a bad shape.
+    """
+    return RLIntegral(spec, dt, shape)
