@@ -1,0 +1,248 @@
+"""Headless driver: the three step objects wired in DESIGN.md's lockstep order, without DDS.
+
+For each step k: the field reports phi at ``t_k``; the coordinator partitions the sensors
+among the robots' positions at ``t_k``; each actuator computes its control at ``t_k``, emits
+its spray command and integrates to ``t_{k+1}``; the field applies the sprays of step k and
+advances to ``t_{k+1}``. The ROS nodes run the same calls on the same data.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import NamedTuple, TypedDict
+
+import numpy as np
+import numpy.typing as npt
+
+from fodiff_core.errors import ParameterError, check_int, check_real
+from fodiff_core.scenario import Scenario, steps_in
+from fodiff_core.system import (
+    ActuatorSnapshot,
+    ActuatorStep,
+    CoordinatorStep,
+    CoverageSnapshot,
+    FieldSnapshot,
+    FieldStep,
+    SprayCommandData,
+)
+
+FloatArray = npt.NDArray[np.float64]
+Progress = Callable[[int, int], None]
+"""Progress hook: called as ``progress(step, n_steps)``."""
+
+_METRICS = ("amount", "l2_norm_nodal", "l2_norm", "peak", "wasted")
+
+
+class Sample(TypedDict):
+    """One row of the JSON results."""
+
+    t: float
+    amount: float
+    l2_norm_nodal: float
+    l2_norm: float
+    wasted: float
+
+
+class TableRow(NamedTuple):
+    """One row of the paper's Tables 1-2: time, amount and the "state L2 norm"."""
+
+    t: float
+    amount: float
+    l2_norm_nodal: float
+
+
+@dataclass(frozen=True, eq=False)
+class RunResult:
+    """Time series of a run, one row per step k = 0..n (``t_k = k dt``).
+
+    Attributes:
+        scenario: The scenario run.
+        t: ``(n+1,)`` times.
+        amount: ``(n+1,)`` integral of phi.
+        l2_norm_nodal: ``(n+1,)`` Euclidean norm of the nodal amounts (the paper's norm).
+        l2_norm: ``(n+1,)`` ``sqrt(int phi^2)``.
+        peak: ``(n+1,)`` ``max phi``.
+        wasted: ``(n+1,)`` cumulative neutraliser clipped away.
+        positions: ``(n+1, m, 2)`` robot positions at ``t_k`` (NaN once a robot is lost).
+        centroids: ``(n+1, m, 2)`` held centroids at ``t_k`` (NaN once a robot is lost).
+        spray_rates: ``(n+1, m)`` spray rates over ``[t_k, t_{k+1}]`` (NaN once lost); the
+            last row is never applied (the run ends at ``t_n``).
+        refreshed: ``(n+1,)`` True on coverage steps.
+    """
+
+    scenario: Scenario
+    t: FloatArray
+    amount: FloatArray
+    l2_norm_nodal: FloatArray
+    l2_norm: FloatArray
+    peak: FloatArray
+    wasted: FloatArray
+    positions: FloatArray
+    centroids: FloatArray
+    spray_rates: FloatArray
+    refreshed: npt.NDArray[np.bool_]
+
+    @property
+    def n_steps(self) -> int:
+        """Number of steps run (rows minus one)."""
+        return int(self.t.shape[0]) - 1
+
+    def samples(self, every: float = 0.2) -> list[Sample]:
+        """Rows every ``every`` seconds from t = 0 (a whole number of steps).
+
+        Raises:
+            ParameterError: ``every`` is not a positive whole number of steps.
+        """
+        dt = self.scenario.field.dt
+        stride = steps_in("every", check_real("every", every, low=0.0, low_open=True), dt)
+        return [
+            Sample(
+                t=float(self.t[k]),
+                amount=float(self.amount[k]),
+                l2_norm_nodal=float(self.l2_norm_nodal[k]),
+                l2_norm=float(self.l2_norm[k]),
+                wasted=float(self.wasted[k]),
+            )
+            for k in range(0, self.n_steps + 1, stride)
+        ]
+
+    def to_json(self, path: str | Path, *, overwrite: bool = False, every: float = 0.2) -> Path:
+        """Write ``{"scenario", "control", "samples"}`` to ``path``; return the path.
+
+        Raises:
+            FileExistsError: ``path`` exists and ``overwrite`` is False.
+        """
+        target = Path(path)
+        document = {
+            "scenario": self.scenario.run.name,
+            "control": self.scenario.control.enabled,
+            "samples": self.samples(every),
+        }
+        with target.open("w" if overwrite else "x", encoding="utf-8") as stream:
+            json.dump(document, stream, indent=2)
+            stream.write("\n")
+        return target
+
+
+def paper_table(result: RunResult) -> list[TableRow]:
+    """Rows at t = 1, 2, ... s up to the end of the run, as in the paper's Tables 1-2."""
+    stride = steps_in("1 s", 1.0, result.scenario.field.dt)
+    return [
+        TableRow(float(result.t[k]), float(result.amount[k]), float(result.l2_norm_nodal[k]))
+        for k in range(stride, result.n_steps + 1, stride)
+    ]
+
+
+class SeriesRecorder:
+    """Preallocated time series, filled one step at a time (the driver's and the monitor's).
+
+    Robot rows are indexed by robot id; a robot absent from a step (lost) leaves NaN there.
+    """
+
+    def __init__(self, n_steps: int, robots: int) -> None:
+        rows = n_steps + 1
+        self.t = np.zeros(rows)
+        self.metrics = {name: np.zeros(rows) for name in _METRICS}
+        self.positions = np.full((rows, robots, 2), np.nan)
+        self.centroids = np.full((rows, robots, 2), np.nan)
+        self.spray_rates = np.full((rows, robots), np.nan)
+        self.refreshed = np.zeros(rows, dtype=np.bool_)
+
+    def record(
+        self,
+        field: FieldSnapshot,
+        robots: list[ActuatorSnapshot],
+        coverage: CoverageSnapshot,
+        commands: list[SprayCommandData],
+    ) -> None:
+        k = field.step
+        self.t[k] = field.t
+        for name, series in self.metrics.items():
+            series[k] = getattr(field, name)
+        for robot in robots:
+            self.positions[k, robot.robot_id] = robot.position
+        for cell in coverage.cells:
+            self.centroids[k, cell.robot_id] = cell.centroid
+        for command in commands:
+            self.spray_rates[k, command.robot_id] = command.rate
+        self.refreshed[k] = coverage.refreshed
+
+    def result(self, scenario: Scenario) -> RunResult:
+        return RunResult(
+            scenario=scenario,
+            t=self.t,
+            positions=self.positions,
+            centroids=self.centroids,
+            spray_rates=self.spray_rates,
+            refreshed=self.refreshed,
+            **self.metrics,
+        )
+
+
+def run(
+    scenario: Scenario,
+    duration: float | None = None,
+    *,
+    progress: Progress | None = None,
+    progress_every: int = 100,
+    lost: Mapping[int, int] | None = None,
+) -> RunResult:
+    """Run ``scenario`` headless for ``duration`` seconds (default ``run.duration``).
+
+    Args:
+        scenario: What to run.
+        duration: Simulated time, a whole number of steps; None uses ``run.duration``.
+        progress: Called as ``progress(k, n)`` every ``progress_every`` steps and at the end.
+        progress_every: Steps between progress calls, >= 1.
+        lost: Robot id -> first step it is missing (as when the ROS graph declares it lost):
+            from that step on it sends no state and no spray, and the others share its cell.
+
+    Raises:
+        ParameterError: a duration that is not a positive whole number of steps, a bad
+            ``progress_every``, or a ``lost`` entry naming no robot or losing all of them.
+    """
+    dt = scenario.field.dt
+    n_steps = (
+        scenario.n_steps
+        if duration is None
+        else steps_in("duration", check_real("duration", duration, low=0.0), dt)
+    )
+    check_int("progress_every", progress_every, low=1)
+    count = scenario.robots.count
+    loss = {
+        check_int("lost robot id", robot_id, low=0, high=count - 1): check_int(
+            f"lost[{robot_id}]", step, low=0
+        )
+        for robot_id, step in (lost or {}).items()
+    }
+    if len(loss) == count and min(loss.values()) <= n_steps:
+        raise ParameterError(f"lost = {dict(loss)!r} loses every robot; keep at least one")
+    field = FieldStep(scenario)
+    coordinator = CoordinatorStep(scenario)
+    actuators = [ActuatorStep(scenario, robot_id) for robot_id in range(count)]
+    robots = {actuator.robot_id: actuator.state() for actuator in actuators}  # ActuatorState(0)
+    recorder = SeriesRecorder(n_steps, count)
+    for k in range(n_steps + 1):
+        live = [actuator for actuator in actuators if k < loss.get(actuator.robot_id, k + 1)]
+        states = [robots[actuator.robot_id] for actuator in live]
+        snapshot = field.state()  # 1. FieldState(k)
+        coverage = coordinator.update(  # 2. CoverageState(k)
+            k, snapshot.sensors, {state.robot_id: state.position for state in states}
+        )
+        commands = []
+        for actuator in live:  # 3. SprayCommand(k), then ActuatorState(k+1)
+            cell = coverage.cell(actuator.robot_id)
+            commands.append(actuator.control(k, cell.centroid, cell.mass, cell.mean))
+        recorder.record(snapshot, states, coverage, commands)
+        if k == n_steps:
+            break
+        robots.update({actuator.robot_id: actuator.advance() for actuator in live})
+        field.advance(commands)  # 4. phi to t_{k+1}
+        if progress is not None and (k + 1) % progress_every == 0:
+            progress(k + 1, n_steps)
+    if progress is not None and n_steps % progress_every != 0:
+        progress(n_steps, n_steps)
+    return recorder.result(scenario)

@@ -1,0 +1,50 @@
+"""Scenarios: the typed description of a run, its parameter table, presets and YAML files."""
+
+from fodiff_core.scenario.model import (
+    BoundarySettings,
+    ControlSettings,
+    CoverageSettings,
+    FieldSettings,
+    MotionSettings,
+    RobotSettings,
+    RunSettings,
+    Scenario,
+    SourceSettings,
+    SpraySettings,
+    WallSettings,
+    parameter_specs,
+    steps_in,
+)
+from fodiff_core.scenario.params import ParamSpec, ParamType, ParamValue
+from fodiff_core.scenario.presets import PRESETS, preset
+from fodiff_core.scenario.yaml_io import (
+    export_presets,
+    flat_parameters,
+    load_scenario,
+    scenario_yaml,
+)
+
+__all__ = [
+    "PRESETS",
+    "BoundarySettings",
+    "ControlSettings",
+    "CoverageSettings",
+    "FieldSettings",
+    "MotionSettings",
+    "ParamSpec",
+    "ParamType",
+    "ParamValue",
+    "RobotSettings",
+    "RunSettings",
+    "Scenario",
+    "SourceSettings",
+    "SpraySettings",
+    "WallSettings",
+    "export_presets",
+    "flat_parameters",
+    "load_scenario",
+    "parameter_specs",
+    "preset",
+    "scenario_yaml",
+    "steps_in",
+]

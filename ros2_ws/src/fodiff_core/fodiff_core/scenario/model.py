@@ -1,0 +1,379 @@
+"""The typed scenario: field model, source, control settings, gains, coverage, robots, run.
+
+Every field's default is the paper's static scenario (section 5.2); the free choices the
+paper leaves open carry the defaults DESIGN.md fixes. ``Scenario.from_parameters`` reads the
+flat, dotted mapping ROS 2 produces from a ``ros__parameters`` YAML file.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from fodiff_core.errors import ParameterError
+from fodiff_core.scenario.params import (
+    SECTION,
+    ParamSpec,
+    ParamValue,
+    rebuild,
+    setting,
+    validate_section,
+    walk,
+)
+
+
+@dataclass(frozen=True)
+class WallSettings:
+    """One wall of the square: Neumann/Robin dphi/dn = p1 + p2 phi, or Dirichlet phi = value."""
+
+    kind: str = setting(
+        "neumann", "str", "wall condition (section 5.1)", choices=("neumann", "dirichlet")
+    )
+    p1: float = setting(0.0, "float", "Neumann/Robin constant P1, concentration per length")
+    p2: float = setting(0.0, "float", "Robin coefficient P2, 1 per length")
+    value: float = setting(0.0, "float", "Dirichlet value, concentration (amount per area)")
+
+    def __post_init__(self) -> None:
+        validate_section(self, "wall")
+
+
+@dataclass(frozen=True)
+class BoundarySettings:
+    """The four walls; the paper uses zero flux everywhere (section 5.2)."""
+
+    left: WallSettings = dataclasses.field(default_factory=WallSettings, metadata=SECTION)
+    right: WallSettings = dataclasses.field(default_factory=WallSettings, metadata=SECTION)
+    bottom: WallSettings = dataclasses.field(default_factory=WallSettings, metadata=SECTION)
+    top: WallSettings = dataclasses.field(default_factory=WallSettings, metadata=SECTION)
+
+
+@dataclass(frozen=True)
+class FieldSettings:
+    """The tempered anomalous diffusion model, eq. (10), and its discretisation."""
+
+    alpha: float = setting(
+        0.7,
+        "float",
+        "order of the tempered Caputo derivative (eq. 10), 1",
+        low=0.0,
+        high=1.0,
+        low_open=True,
+        high_open=True,
+    )
+    lam: float = setting(1.0, "float", "tempering parameter lambda (eq. 10), 1/s", low=0.0)
+    k: float = setting(
+        0.01, "float", "diffusion coefficient (eq. 10), length^2/s^alpha", low=0.0, low_open=True
+    )
+    dt: float = setting(0.004, "float", "time step, s", low=0.0, high=1.0, low_open=True)
+    nx: int = setting(
+        30, "int", "grid subdivisions along x (sensors: nx-1 per row)", low=2, high=1000
+    )
+    ny: int = setting(
+        30, "int", "grid subdivisions along y (sensors: ny-1 per column)", low=2, high=1000
+    )
+    boundary: BoundarySettings = dataclasses.field(
+        default_factory=BoundarySettings, metadata=SECTION
+    )
+    history: str = setting(
+        "exact",
+        "str",
+        "memory of the L1 scheme: full history or sum of exponentials",
+        choices=("exact", "soe"),
+    )
+    soe_tolerance: float = setting(
+        1e-9,
+        "float",
+        "relative kernel error of the SOE history, 1",
+        low=1e-14,
+        high=0.1,
+    )
+    spray_shape: str = setting(
+        "gaussian",
+        "str",
+        "spray footprint g of eq. (10), unit integral",
+        choices=("gaussian", "delta", "disc"),
+    )
+    spray_sigma: float = setting(
+        0.05,
+        "float",
+        "standard deviation of the gaussian footprint, length",
+        low=0.0,
+        high=1.0,
+        low_open=True,
+    )
+    spray_radius: float = setting(
+        0.05, "float", "radius of the disc footprint, length", low=0.0, high=1.0, low_open=True
+    )
+    clip_negative: bool = setting(
+        True, "bool", "clip phi at 0 after each step (the clipped amount is reported as wasted)"
+    )
+
+    def __post_init__(self) -> None:
+        validate_section(self, "field")
+
+
+@dataclass(frozen=True)
+class SourceSettings:
+    """The pollution source s(t) = amplitude e^{-rate t} (eqs. 29-30)."""
+
+    kind: str = setting(
+        "static",
+        "str",
+        "point source at (x, y), on the circle of eq. (29), or none",
+        choices=("static", "moving", "none"),
+    )
+    amplitude: float = setting(20.0, "float", "source strength at t = 0, amount/s", low=0.0)
+    rate: float = setting(1.0, "float", "decay rate of the strength, 1/s", low=0.0)
+    x: float = setting(0.8, "float", "static source x, length", low=0.0, high=1.0)
+    y: float = setting(0.2, "float", "static source y, length", low=0.0, high=1.0)
+    cx: float = setting(
+        0.5, "float", "moving source: circle centre x (eq. 29), length", low=0.0, high=1.0
+    )
+    cy: float = setting(
+        0.2, "float", "moving source: circle centre y (eq. 29), length", low=0.0, high=1.0
+    )
+    radius: float = setting(
+        0.3, "float", "moving source: circle radius (eq. 29), length", low=0.0, high=1.0
+    )
+    period: float = setting(
+        50.0, "float", "moving source: period of one turn (eq. 29), s", low=0.0, low_open=True
+    )
+
+    def __post_init__(self) -> None:
+        validate_section(self, "source")
+
+
+@dataclass(frozen=True)
+class ControlSettings:
+    """When control runs and in which unit the controllers see the concentration."""
+
+    enabled: bool = setting(True, "bool", "move and spray the robots (false: uncontrolled run)")
+    t_on: float = setting(1.0, "float", "time control starts (section 5.2), s", low=0.0)
+    cvt_period: float = setting(
+        0.2, "float", "period of the centroid (Lloyd) refresh, s", low=0.0, low_open=True
+    )
+    unit: str = setting(
+        "nodal",
+        "str",
+        "controller input: nodal amount h^2 phi or density phi",
+        choices=("nodal", "density"),
+    )
+    integral_method: str = setting(
+        "trapezoid",
+        "str",
+        "quadrature of the RL integrals of eqs. (20), (26)",
+        choices=("trapezoid", "grunwald"),
+    )
+
+    def __post_init__(self) -> None:
+        validate_section(self, "control")
+
+
+@dataclass(frozen=True)
+class MotionSettings:
+    """Robot dynamics and the FOPI motion law, eqs. (17)-(21), (23); robots stay in the square."""
+
+    order: str = setting(
+        "second",
+        "str",
+        "robot dynamics: second order l'' = u (eq. 17) or first order l' = u",
+        choices=("second", "first"),
+    )
+    hv: float = setting(1.0, "float", "viscous coefficient h_v (eq. 18), 1/s", low=0.0)
+    hp: float = setting(6.0, "float", "proportional gain h_p (eq. 20), 1/s^2", low=0.0)
+    hi: float = setting(1.0, "float", "integral gain h_i (eq. 20), 1/s^(2+beta)", low=0.0)
+    beta: float = setting(
+        0.9, "float", "order of the motion integral (eq. 20), 1", low=0.0, high=1.0, low_open=True
+    )
+    form: str = setting(
+        "plain",
+        "str",
+        "motion law: plain (eq. 20) or scaled by the cell mass (eq. 23)",
+        choices=("plain", "mass"),
+    )
+    max_speed: float = setting(
+        0.0, "float", "speed limit h_vel (eq. 15), length/s; 0 = unlimited", low=0.0
+    )
+    max_accel: float = setting(
+        0.0, "float", "acceleration limit h_acc (eq. 15), length/s^2; 0 = unlimited", low=0.0
+    )
+
+    def __post_init__(self) -> None:
+        validate_section(self, "motion")
+
+
+@dataclass(frozen=True)
+class SpraySettings:
+    """The FOPI spray law, eq. (26)."""
+
+    hpr: float = setting(10.0, "float", "proportional spray gain h_pr (eq. 26), 1/s", low=0.0)
+    hir: float = setting(15.0, "float", "integral spray gain h_ir (eq. 26), 1/s^(1+gamma)", low=0.0)
+    gamma: float = setting(
+        0.7, "float", "order of the spray integral (eq. 26), 1", low=0.0, high=1.0, low_open=True
+    )
+    capacity: float = setting(
+        0.0, "float", "neutraliser each robot carries, amount; 0 = unlimited", low=0.0
+    )
+
+    def __post_init__(self) -> None:
+        validate_section(self, "spray")
+
+
+@dataclass(frozen=True)
+class CoverageSettings:
+    """The Voronoi partition and the sensing disc of section 4.5."""
+
+    sensing_radius: float = setting(
+        0.25,
+        "float",
+        "sensing radius r_i of the spray law's mean (section 4.5), length",
+        low=0.0,
+        high=2.0,
+        low_open=True,
+    )
+
+    def __post_init__(self) -> None:
+        validate_section(self, "coverage")
+
+
+@dataclass(frozen=True)
+class RobotSettings:
+    """The robots and where they start (section 5.2)."""
+
+    count: int = setting(4, "int", "number of robots m", low=1, high=64)
+    initial_positions: tuple[float, ...] = setting(
+        (0.33, 0.33, 0.33, 0.66, 0.66, 0.33, 0.66, 0.66),
+        "float_list",
+        "initial positions x0, y0, x1, y1, ... inside the unit square, length",
+        low=0.0,
+        high=1.0,
+    )
+
+    def __post_init__(self) -> None:
+        validate_section(self, "robots")
+        values = self.initial_positions
+        if len(values) != 2 * self.count:
+            raise ParameterError(
+                f"robots.initial_positions has {len(values)} numbers; robots.count = "
+                f"{self.count} needs {2 * self.count} (x0, y0, x1, y1, ...)"
+            )
+        pairs = self.positions()
+        if len(set(pairs)) != len(pairs):
+            raise ParameterError(
+                f"robots.initial_positions = {list(values)!r} puts two robots at the same point"
+            )
+
+    def positions(self) -> tuple[tuple[float, float], ...]:
+        """Return the initial positions as (x, y) pairs, robot 0 first."""
+        values = self.initial_positions
+        return tuple((values[2 * i], values[2 * i + 1]) for i in range(self.count))
+
+
+@dataclass(frozen=True)
+class RunSettings:
+    """How long to run and what to call the run."""
+
+    name: str = setting("static", "str", "scenario name written to results")
+    duration: float = setting(
+        6.0, "float", "simulated time T (section 5.2), s", low=0.0, low_open=True
+    )
+
+    def __post_init__(self) -> None:
+        validate_section(self, "run")
+
+
+def steps_in(name: str, seconds: float, dt: float) -> int:
+    """Return ``seconds / dt`` as an int, or raise ParameterError if it is not a whole number.
+
+    Integer step counts keep every node and the headless driver on the same steps (no float
+    modulo). ``name`` is the parameter reported in the error.
+    """
+    count = round(seconds / dt)
+    if not math.isclose(count * dt, seconds, rel_tol=1e-9, abs_tol=1e-12):
+        raise ParameterError(
+            f"{name} = {seconds!r} is not a whole number of time steps field.dt = {dt!r}"
+        )
+    return int(count)
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """Everything a run needs, validated on construction. ``Scenario()`` is the static case."""
+
+    field: FieldSettings = dataclasses.field(default_factory=FieldSettings, metadata=SECTION)
+    source: SourceSettings = dataclasses.field(default_factory=SourceSettings, metadata=SECTION)
+    control: ControlSettings = dataclasses.field(default_factory=ControlSettings, metadata=SECTION)
+    motion: MotionSettings = dataclasses.field(default_factory=MotionSettings, metadata=SECTION)
+    spray: SpraySettings = dataclasses.field(default_factory=SpraySettings, metadata=SECTION)
+    coverage: CoverageSettings = dataclasses.field(
+        default_factory=CoverageSettings, metadata=SECTION
+    )
+    robots: RobotSettings = dataclasses.field(default_factory=RobotSettings, metadata=SECTION)
+    run: RunSettings = dataclasses.field(default_factory=RunSettings, metadata=SECTION)
+
+    def __post_init__(self) -> None:
+        dt = self.field.dt
+        steps_in("control.t_on", self.control.t_on, dt)
+        steps_in("run.duration", self.run.duration, dt)
+        if steps_in("control.cvt_period", self.control.cvt_period, dt) < 1:
+            raise ParameterError(
+                f"control.cvt_period = {self.control.cvt_period!r} is shorter than field.dt"
+            )
+
+    @property
+    def n_steps(self) -> int:
+        """Steps in ``run.duration``."""
+        return steps_in("run.duration", self.run.duration, self.field.dt)
+
+    @property
+    def control_start_step(self) -> int:
+        """First step of control, ``t_on / dt``."""
+        return steps_in("control.t_on", self.control.t_on, self.field.dt)
+
+    @property
+    def cvt_steps(self) -> int:
+        """Steps between centroid refreshes, ``cvt_period / dt``."""
+        return steps_in("control.cvt_period", self.control.cvt_period, self.field.dt)
+
+    def is_coverage_step(self, step: int) -> bool:
+        """Return True if centroids are refreshed at ``step``: control on, k >= k_on, k % n = 0."""
+        return (
+            self.control.enabled and step >= self.control_start_step and step % self.cvt_steps == 0
+        )
+
+    def to_parameters(self) -> dict[str, ParamValue]:
+        """Return the flat mapping of dotted names to values (the inverse of from_parameters)."""
+        return {spec.name: value for spec, value in walk(self)}
+
+    @classmethod
+    def from_parameters(cls, flat: Mapping[str, Any]) -> Scenario:
+        """Build a scenario from dotted names; missing names keep the static scenario's values.
+
+        Raises:
+            ParameterError: unknown key, wrong type (as ROS 2 types it) or value out of range;
+                the message names the dotted key, the value and what is allowed.
+        """
+        specs = {spec.name: spec for spec in parameter_specs()}
+        nested: dict[str, Any] = {}
+        for name in sorted(flat):
+            if name not in specs:
+                close = difflib.get_close_matches(name, specs, n=1)
+                hint = f"; did you mean {close[0]!r}?" if close else ""
+                raise ParameterError(f"unknown parameter {name!r}{hint}")
+            value = specs[name].check(flat[name])
+            *path, leaf = name.split(".")
+            node = nested
+            for part in path:
+                node = node.setdefault(part, {})
+            node[leaf] = value
+        result: Scenario = rebuild(cls(), nested)
+        return result
+
+
+def parameter_specs() -> tuple[ParamSpec, ...]:
+    """Return the spec of every scenario parameter, in declaration order."""
+    return tuple(spec for spec, _ in walk(Scenario()))

@@ -1,0 +1,44 @@
+"""The step objects the ROS nodes and the headless driver share (DESIGN.md, lockstep protocol).
+
+``FieldStep`` (field node), ``CoordinatorStep`` (coordinator node) and ``ActuatorStep`` (one
+per actuator node) exchange only the plain snapshots of ``snapshots``, which mirror the
+fodiff_msgs messages field for field.
+"""
+
+from fodiff_core.system.actuator_step import ActuatorStep
+from fodiff_core.system.builders import (
+    HISTORIES,
+    SOURCES,
+    field_model,
+    point_sources,
+    robot_params,
+    sensor_area,
+)
+from fodiff_core.system.coordinator_step import CoordinatorStep
+from fodiff_core.system.errors import LockstepError
+from fodiff_core.system.field_step import FieldStep
+from fodiff_core.system.snapshots import (
+    ActuatorSnapshot,
+    CellReport,
+    CoverageSnapshot,
+    FieldSnapshot,
+    SprayCommandData,
+)
+
+__all__ = [
+    "HISTORIES",
+    "SOURCES",
+    "ActuatorSnapshot",
+    "ActuatorStep",
+    "CellReport",
+    "CoordinatorStep",
+    "CoverageSnapshot",
+    "FieldSnapshot",
+    "FieldStep",
+    "LockstepError",
+    "SprayCommandData",
+    "field_model",
+    "point_sources",
+    "robot_params",
+    "sensor_area",
+]

@@ -1,0 +1,124 @@
+"""Build the core objects (field model, sources, robot parameters) a scenario describes.
+
+Choices go through registries keyed by the scenario's strings, not through if-chains.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from types import MappingProxyType
+
+from fodiff_core.control import Dynamics, MotionGains, RobotParams, SprayGains
+from fodiff_core.fractional import ExactHistory, HistoryMode, SOEHistory
+from fodiff_core.pde import (
+    Boundary,
+    CircularPath,
+    ExponentialStrength,
+    FieldModel,
+    Grid,
+    PointSource,
+    SprayShape,
+    StaticPath,
+    Wall,
+)
+from fodiff_core.scenario import FieldSettings, Scenario, SourceSettings, WallSettings
+
+HISTORIES: Mapping[str, Callable[[FieldSettings], HistoryMode]] = MappingProxyType(
+    {
+        "exact": lambda settings: ExactHistory(),
+        "soe": lambda settings: SOEHistory(tolerance=settings.soe_tolerance),
+    }
+)
+
+
+def _strength(source: SourceSettings) -> ExponentialStrength:
+    return ExponentialStrength(amplitude=source.amplitude, rate=source.rate)
+
+
+SOURCES: Mapping[str, Callable[[SourceSettings], tuple[PointSource, ...]]] = MappingProxyType(
+    {
+        "none": lambda source: (),
+        "static": lambda source: (PointSource(_strength(source), StaticPath(source.x, source.y)),),
+        "moving": lambda source: (  # eqs. (29)-(30)
+            PointSource(
+                _strength(source),
+                CircularPath(source.cx, source.cy, source.radius, source.period),
+            ),
+        ),
+    }
+)
+
+
+def _wall(settings: WallSettings) -> Wall:
+    return Wall(kind=settings.kind, p1=settings.p1, p2=settings.p2, value=settings.value)
+
+
+def field_model(scenario: Scenario) -> FieldModel:
+    """The field of eq. (10) the scenario describes."""
+    settings = scenario.field
+    walls = settings.boundary
+    return FieldModel(
+        alpha=settings.alpha,
+        lam=settings.lam,
+        k=settings.k,
+        dt=settings.dt,
+        grid=Grid(nx=settings.nx, ny=settings.ny),
+        boundary=Boundary(
+            left=_wall(walls.left),
+            right=_wall(walls.right),
+            bottom=_wall(walls.bottom),
+            top=_wall(walls.top),
+        ),
+        history=HISTORIES[settings.history](settings),
+        spray_shape=SprayShape(
+            kind=settings.spray_shape, sigma=settings.spray_sigma, radius=settings.spray_radius
+        ),
+        clip_negative=settings.clip_negative,
+    )
+
+
+def point_sources(scenario: Scenario) -> tuple[PointSource, ...]:
+    """The pollution sources ``f_d`` of the scenario (none, static, or eq. 29-30)."""
+    return SOURCES[scenario.source.kind](scenario.source)
+
+
+def _unlimited_if_zero(value: float) -> float:
+    """ROS parameters cannot say infinity cleanly: 0 means no limit."""
+    return math.inf if value == 0.0 else value
+
+
+def robot_params(scenario: Scenario) -> RobotParams:
+    """Dynamics and FOPI gains of every robot (eqs. 15, 17-20, 23, 26)."""
+    motion = scenario.motion
+    spray = scenario.spray
+    method = scenario.control.integral_method
+    return RobotParams(
+        motion=MotionGains(
+            hp=motion.hp,
+            hi=motion.hi,
+            hv=motion.hv,
+            beta=motion.beta,
+            form=motion.form,
+            method=method,
+        ),
+        spray=SprayGains(
+            hpr=spray.hpr,
+            hir=spray.hir,
+            gamma=spray.gamma,
+            capacity=_unlimited_if_zero(spray.capacity),
+            method=method,
+        ),
+        dynamics=Dynamics(
+            order=motion.order,
+            h_vel=_unlimited_if_zero(motion.max_speed),
+            h_acc=_unlimited_if_zero(motion.max_accel),
+        ),
+        t_on=scenario.control.t_on,
+    )
+
+
+def sensor_area(scenario: Scenario) -> float:
+    """Area ``h_x h_y`` each sensor (interior node) stands for: the nodal-amount factor."""
+    grid = Grid(nx=scenario.field.nx, ny=scenario.field.ny)
+    return grid.hx * grid.hy

@@ -1,0 +1,90 @@
+"""CoordinatorStep: the coordinator node's state machine over the coverage kernels (step 2)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+import numpy.typing as npt
+
+from fodiff_core.coverage import SensorLayout, cell_polygons
+from fodiff_core.pde import Grid
+from fodiff_core.scenario import Scenario
+from fodiff_core.system.builders import sensor_area
+from fodiff_core.system.errors import LockstepError
+from fodiff_core.system.snapshots import CellReport, CoverageSnapshot, Point, frozen_array, point
+
+
+class CoordinatorStep:
+    """Partitions the sensors among the live robots every step; refreshes centroids on schedule.
+
+    Centroids (eq. 13) are refreshed on coverage steps only (``Scenario.is_coverage_step``:
+    control on, ``t_k >= t_on`` and k a multiple of ``cvt_period / dt``) and held in
+    between; until its first refresh a robot's centroid is its own position (no pull).
+    Masses (eq. 12) and means (section 4.5) come every step from the positions at ``t_k``.
+    """
+
+    def __init__(self, scenario: Scenario) -> None:
+        """Lay out the sensors of the scenario's grid."""
+        self.scenario = scenario
+        grid = Grid(nx=scenario.field.nx, ny=scenario.field.ny)
+        area = sensor_area(scenario)
+        self._layout = SensorLayout(grid.sensor_positions(), area)
+        self._scale = {"nodal": area, "density": 1.0}[scenario.control.unit]
+        self._centroids: dict[int, Point] = {}
+        self._step = 0
+
+    @property
+    def step(self) -> int:
+        """The step the next ``update`` must be for."""
+        return self._step
+
+    def update(
+        self, step: int, sensors: npt.ArrayLike, positions: Mapping[int, npt.ArrayLike]
+    ) -> CoverageSnapshot:
+        """Partition at ``t_k`` and report every live robot's cell.
+
+        Args:
+            step: k; must follow the previous call's step.
+            sensors: phi at the sensors, flat row-major (FieldState.concentration).
+            positions: Position at ``t_k`` of each live robot, by id; a robot missing here
+                is dropped (lost) and its held centroid forgotten.
+
+        Raises:
+            LockstepError: ``step`` is not the expected step, or no robot is left.
+        """
+        if step != self._step:
+            raise LockstepError(f"coverage update for step {step}; expected step {self._step}")
+        ids = sorted(positions)
+        if not ids:
+            raise LockstepError(f"step {step}: no live robot to cover the square")
+        robots = np.array([point(positions[robot_id]) for robot_id in ids], dtype=np.float64)
+        stats = self._layout.cell_stats(sensors, robots, self.scenario.coverage.sensing_radius)
+        refreshed = self.scenario.is_coverage_step(step)
+        if refreshed:
+            self._centroids = {robot_id: point(stats.centroid[n]) for n, robot_id in enumerate(ids)}
+        else:  # forget lost robots; the others hold their centroid, or sit on their position
+            self._centroids = {
+                robot_id: self._centroids[robot_id]
+                for robot_id in ids
+                if robot_id in self._centroids
+            }
+        polygons = cell_polygons(robots)
+        cells = tuple(
+            CellReport(
+                robot_id=robot_id,
+                centroid=self._centroids.get(robot_id, point(robots[n])),
+                mass=float(stats.mass[n]),
+                mean=float(stats.mean[n] * self._scale),
+                polygon=frozen_array(polygons[n]),
+            )
+            for n, robot_id in enumerate(ids)
+        )
+        self._step = step + 1
+        return CoverageSnapshot(
+            step=step,
+            t=step * self.scenario.field.dt,
+            refreshed=refreshed,
+            unit=self.scenario.control.unit,
+            cells=cells,
+        )

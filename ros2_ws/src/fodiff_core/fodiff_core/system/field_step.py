@@ -1,0 +1,63 @@
+"""FieldStep: the field node's state machine over the FieldSolver (lockstep steps 1 and 4)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from fodiff_core.pde import FieldSolver, Spray
+from fodiff_core.scenario import Scenario
+from fodiff_core.system.builders import field_model, point_sources
+from fodiff_core.system.errors import LockstepError
+from fodiff_core.system.snapshots import FieldSnapshot, SprayCommandData, frozen_array
+
+
+class FieldStep:
+    """Owns the field of eq. (10); publishes its state at ``t_k`` and advances it on sprays."""
+
+    def __init__(self, scenario: Scenario) -> None:
+        """Set up phi = 0 at t = 0 with the scenario's sources."""
+        self.scenario = scenario
+        self._solver = FieldSolver(field_model(scenario), point_sources(scenario))
+
+    @property
+    def step(self) -> int:
+        """Current step k."""
+        return self._solver.step
+
+    def state(self) -> FieldSnapshot:
+        """The field at ``t_k``: sensors (flat, row-major) and metrics."""
+        metrics = self._solver.metrics()
+        settings = self.scenario.field
+        return FieldSnapshot(
+            step=self._solver.step,
+            t=self._solver.t,
+            nx=settings.nx,
+            ny=settings.ny,
+            sensors=frozen_array(self._solver.sensors().ravel()),
+            amount=metrics.amount,
+            l2_norm_nodal=metrics.l2_norm_nodal,
+            l2_norm=metrics.l2_norm,
+            peak=metrics.peak,
+            wasted=metrics.wasted,
+        )
+
+    def advance(self, commands: Sequence[SprayCommandData]) -> None:
+        """Apply the sprays of step k at the robots' positions at ``t_k``; advance to ``t_{k+1}``.
+
+        The sprays are summed in increasing robot id, whatever order they arrived in, so
+        the result does not depend on message timing.
+
+        Raises:
+            LockstepError: a command for another step, or two commands from one robot.
+        """
+        ordered = sorted(commands, key=lambda command: command.robot_id)
+        ids = [command.robot_id for command in ordered]
+        if len(set(ids)) != len(ids):
+            raise LockstepError(f"step {self.step}: several spray commands from robots {ids}")
+        for command in ordered:
+            if command.step != self.step:
+                raise LockstepError(
+                    f"spray command of robot {command.robot_id} is for step {command.step}; "
+                    f"the field is at step {self.step}"
+                )
+        self._solver.advance([Spray(command.position, command.rate) for command in ordered])

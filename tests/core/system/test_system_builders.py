@@ -1,0 +1,81 @@
+"""Scenario parameters reach the core objects they configure."""
+
+import math
+
+from fodiff_core.fractional import ExactHistory, SOEHistory
+from fodiff_core.pde import CircularPath, StaticPath
+from fodiff_core.scenario import PRESETS, Scenario
+from fodiff_core.system import field_model, point_sources, robot_params, sensor_area
+
+
+def test_field_model_carries_every_field_parameter():
+    scenario = Scenario.from_parameters(
+        {
+            "field.alpha": 0.5,
+            "field.lam": 0.25,
+            "field.k": 0.02,
+            "field.dt": 0.002,
+            "field.nx": 20,
+            "field.ny": 10,
+            "field.boundary.top.kind": "dirichlet",
+            "field.boundary.top.value": 2.0,
+            "field.boundary.left.p1": 0.5,
+            "field.boundary.left.p2": -1.0,
+            "field.history": "soe",
+            "field.soe_tolerance": 1e-6,
+            "field.spray_shape": "disc",
+            "field.spray_radius": 0.1,
+            "field.clip_negative": False,
+        }
+    )
+    model = field_model(scenario)
+    assert (model.alpha, model.lam, model.k, model.dt) == (0.5, 0.25, 0.02, 0.002)
+    assert (model.grid.nx, model.grid.ny) == (20, 10)
+    assert (model.boundary.top.kind, model.boundary.top.value) == ("dirichlet", 2.0)
+    assert (model.boundary.left.p1, model.boundary.left.p2) == (0.5, -1.0)
+    assert model.boundary.right.kind == "neumann"
+    assert model.history == SOEHistory(tolerance=1e-6)
+    assert (model.spray_shape.kind, model.spray_shape.radius) == ("disc", 0.1)
+    assert model.clip_negative is False
+    assert field_model(Scenario()).history == ExactHistory()
+    assert sensor_area(scenario) == (1 / 20) * (1 / 10)
+
+
+def test_sources_follow_the_source_kind():
+    (static,) = point_sources(PRESETS["static"])
+    assert static.path == StaticPath(0.8, 0.2)
+    assert static.strength.value(1.0) == 20.0 * math.exp(-1.0)
+    (moving,) = point_sources(PRESETS["moving"])
+    assert moving.path == CircularPath(0.5, 0.2, 0.3, 50.0)  # eq. (29)
+    assert moving.path.position(12.5) == (0.5 + 0.3 * math.cos(math.pi / 2), 0.5)
+    assert point_sources(Scenario.from_parameters({"source.kind": "none"})) == ()
+
+
+def test_robot_params_map_gains_limits_and_zero_means_unlimited():
+    params = robot_params(PRESETS["moving"])
+    assert (params.motion.hp, params.motion.hi, params.motion.hv, params.motion.beta) == (
+        9.0,
+        1.0,
+        1.0,
+        0.9,
+    )
+    assert (params.spray.hpr, params.spray.hir, params.spray.gamma) == (10.0, 10.0, 0.5)
+    assert params.spray.capacity == math.inf
+    assert (params.dynamics.h_vel, params.dynamics.h_acc) == (math.inf, math.inf)
+    assert params.t_on == 1.0
+    limited = robot_params(
+        Scenario.from_parameters(
+            {
+                "motion.max_speed": 0.5,
+                "motion.max_accel": 2.0,
+                "spray.capacity": 3.0,
+                "motion.order": "first",
+                "motion.form": "mass",
+                "control.integral_method": "grunwald",
+            }
+        )
+    )
+    assert (limited.dynamics.h_vel, limited.dynamics.h_acc) == (0.5, 2.0)
+    assert limited.spray.capacity == 3.0
+    assert (limited.dynamics.order, limited.motion.form) == ("first", "mass")
+    assert limited.motion.method == limited.spray.method == "grunwald"

@@ -1,0 +1,122 @@
+"""CoordinatorStep: refresh schedule, held centroids, units, lost robots, step order."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+from fodiff_core.coverage import cell_stats
+from fodiff_core.pde import Grid
+from fodiff_core.scenario import PRESETS, Scenario
+from fodiff_core.system import CoordinatorStep, LockstepError
+
+GRID = Grid()
+POINTS = GRID.sensor_positions()
+AREA = 1.0 / 900.0
+
+
+def _density(step):
+    """A bump drifting with the step, so centroids change from step to step."""
+    cx = 0.3 + 0.0002 * step
+    return np.exp(-20.0 * ((POINTS[:, 0] - cx) ** 2 + (POINTS[:, 1] - 0.6) ** 2))
+
+
+def _positions(step):
+    """Robots drifting slowly, as the actuators would report them."""
+    base = np.array(Scenario().robots.positions())
+    return {i: base[i] + 1e-4 * step * np.array([1.0, -0.5]) for i in range(4)}
+
+
+def test_centroids_refresh_exactly_at_k_250_300_and_are_held_in_between():
+    scenario = Scenario()
+    coordinator = CoordinatorStep(scenario)
+    refreshed = []
+    held = None
+    for k in range(0, 401):
+        snapshot = coordinator.update(k, _density(k), _positions(k))
+        robots = np.array([_positions(k)[i] for i in range(4)])
+        if snapshot.refreshed:
+            refreshed.append(k)
+            stats = cell_stats(POINTS, _density(k), AREA, robots, 0.25)
+            held = [cell.centroid for cell in snapshot.cells]
+            assert np.array_equal(np.array(held), stats.centroid)
+        elif held is None:  # before the first refresh: no pull, centroid = own position
+            assert np.array_equal(np.array([c.centroid for c in snapshot.cells]), robots)
+        else:
+            assert [cell.centroid for cell in snapshot.cells] == held
+    assert refreshed == [250, 300, 350, 400]
+
+
+def test_uncontrolled_scenario_never_refreshes():
+    coordinator = CoordinatorStep(PRESETS["static_uncontrolled"])
+    flags = [coordinator.update(k, _density(k), _positions(k)).refreshed for k in range(301)]
+    assert not any(flags)
+
+
+def test_mass_and_mean_come_every_step_from_the_positions_at_t_k():
+    coordinator = CoordinatorStep(Scenario())
+    for k in range(3):
+        snapshot = coordinator.update(k, _density(k), _positions(k))
+    robots = np.array([_positions(2)[i] for i in range(4)])
+    stats = cell_stats(POINTS, _density(2), AREA, robots, 0.25)
+    assert [cell.mass for cell in snapshot.cells] == stats.mass.tolist()
+    assert [cell.mean for cell in snapshot.cells] == (stats.mean * AREA).tolist()
+
+
+def test_nodal_mean_is_the_density_mean_times_h_squared():
+    density = dataclasses.replace(
+        Scenario(), control=dataclasses.replace(Scenario().control, unit="density")
+    )
+    nodal = CoordinatorStep(Scenario()).update(0, _density(0), _positions(0))
+    raw = CoordinatorStep(density).update(0, _density(0), _positions(0))
+    assert (raw.unit, nodal.unit) == ("density", "nodal")
+    for a, b in zip(nodal.cells, raw.cells, strict=True):
+        assert a.mean == pytest.approx(b.mean / 900.0, rel=1e-15)
+        assert b.mean > 0.01
+        assert a.mass == b.mass
+
+
+def test_lost_robot_is_dropped_and_its_area_shared_by_the_others():
+    coordinator = CoordinatorStep(Scenario())
+    total = float(np.sum(_density(0)) * AREA)
+    full = coordinator.update(0, _density(0), _positions(0))
+    assert sum(cell.mass for cell in full.cells) == pytest.approx(total, rel=1e-13)
+    positions = _positions(1)
+    del positions[2]
+    shrunk = coordinator.update(1, _density(1), positions)
+    assert [cell.robot_id for cell in shrunk.cells] == [0, 1, 3]
+    assert sum(cell.mass for cell in shrunk.cells) == pytest.approx(
+        float(np.sum(_density(1)) * AREA), rel=1e-13
+    )
+    area = sum(_polygon_area(cell.polygon) for cell in shrunk.cells)
+    assert area == pytest.approx(1.0, abs=1e-12)
+    with pytest.raises(KeyError, match="robot 2 is not in the coverage snapshot of step 1"):
+        shrunk.cell(2)
+
+
+def _polygon_area(polygon):
+    x, y = polygon[:, 0], polygon[:, 1]
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+def test_polygons_tile_the_square_counter_clockwise():
+    snapshot = CoordinatorStep(Scenario()).update(0, _density(0), _positions(0))
+    areas = [_polygon_area(cell.polygon) for cell in snapshot.cells]
+    assert all(area > 0 for area in areas)  # CCW orientation
+    assert sum(areas) == pytest.approx(1.0, abs=1e-12)
+
+
+def test_positions_given_in_any_order_give_the_same_snapshot():
+    forward = CoordinatorStep(Scenario()).update(0, _density(0), _positions(0))
+    items = list(_positions(0).items())[::-1]
+    backward = CoordinatorStep(Scenario()).update(0, _density(0), dict(items))
+    assert [c.robot_id for c in backward.cells] == [0, 1, 2, 3]
+    for a, b in zip(forward.cells, backward.cells, strict=True):
+        assert (a.centroid, a.mass, a.mean) == (b.centroid, b.mass, b.mean)
+
+
+def test_update_for_the_wrong_step_or_without_robots_is_refused():
+    coordinator = CoordinatorStep(Scenario())
+    with pytest.raises(LockstepError, match="coverage update for step 1; expected step 0"):
+        coordinator.update(1, _density(0), _positions(0))
+    with pytest.raises(LockstepError, match="no live robot"):
+        coordinator.update(0, _density(0), {})
