@@ -8,8 +8,7 @@ from __future__ import annotations
 
 import itertools
 import os
-import time
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from typing import Any
 
 import pytest
@@ -19,8 +18,6 @@ os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 # Fast DDS accepts domain ids 0..232; start from a per-run offset so concurrent runs differ.
 _DOMAIN_RANGE = 200
 _domain_counter = itertools.count((os.getpid() * 37) % _DOMAIN_RANGE)
-
-DEFAULT_TIMEOUT = 20.0
 
 
 def next_domain_id() -> int:
@@ -47,15 +44,3 @@ def rclpy_context(ros_domain_id: int) -> Iterator[Any]:
         yield context
     finally:
         context.try_shutdown()
-
-
-def spin_until(
-    executor: Any, done: Callable[[], bool], timeout: float = DEFAULT_TIMEOUT
-) -> bool:
-    """Spin ``executor`` until ``done()`` is true or ``timeout`` seconds have passed."""
-    deadline = time.monotonic() + timeout
-    while not done():
-        if time.monotonic() > deadline:
-            return False
-        executor.spin_once(timeout_sec=0.05)
-    return True

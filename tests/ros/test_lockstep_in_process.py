@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import assert_identical, headless, short
+from fodiff_testing.runs import assert_identical, headless, short
 from fodiff_bringup.bag import read_run
 from fodiff_bringup.launch import run_in_process
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from conftest import assert_identical, headless, short
+from fodiff_testing.runs import assert_identical, headless, short
 from fodiff_bringup.launch import run_processes
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]

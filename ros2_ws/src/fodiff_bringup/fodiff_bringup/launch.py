@@ -35,6 +35,8 @@ Progress = Callable[[FieldSnapshot], None]
 
 # Wall seconds the processes get to end by themselves after the run, or after a SIGINT.
 STOP_GRACE = 10.0
+# Wall seconds the monitor may still receive messages once every node process has ended.
+MONITOR_GRACE = 5.0
 
 
 @dataclass
@@ -68,7 +70,12 @@ class _Session:
         self.monitor = self.add(MonitorNode(scenario, progress, context=self.context))
         self.recorder = (
             self.add(
-                RecorderNode(bag, graph_topics(scenario.robots.count), context=self.context)
+                RecorderNode(
+                    bag,
+                    graph_topics(scenario.robots.count),
+                    scenario_yaml=scenario_yaml(scenario),
+                    context=self.context,
+                )
             )
             if bag
             else None
@@ -190,10 +197,19 @@ def run_processes(
                 processes[name] = subprocess.Popen(commands[name])
                 time.sleep(start_delay)
 
+            ended_at: list[float] = []
+
             def over() -> bool:
                 codes = [process.poll() for process in processes.values()]
-                return any(code not in (None, 0) for code in codes) or (
-                    all(code == 0 for code in codes) and session.monitor.steps.complete
+                if any(code not in (None, 0) for code in codes):
+                    return True
+                if not all(code == 0 for code in codes):
+                    return False
+                ended_at[:] = ended_at or [time.monotonic()]
+                # Every node is done: the monitor gets a moment for messages still in flight.
+                return (
+                    session.monitor.steps.complete
+                    or time.monotonic() - ended_at[0] > MONITOR_GRACE
                 )
 
             session.spin_until(over, started + wall_timeout)

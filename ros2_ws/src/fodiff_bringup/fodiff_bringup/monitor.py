@@ -28,9 +28,10 @@ from fodiff_ros.convert import (
 )
 from fodiff_ros.errors import MessageError
 from fodiff_ros.lockstep_node import LockstepNode
-from fodiff_ros.qos import LOCKSTEP
+from fodiff_ros.qos import LOCKSTEP, with_depth
 
 Progress = Callable[[FieldSnapshot], None]
+MONITOR_DEPTH = 5000  # messages per topic the monitor may lag behind without losing any
 
 
 class StepAssembler:
@@ -103,23 +104,24 @@ class MonitorNode(LockstepNode):
         self, scenario: Scenario, progress: Progress | None = None, **kwargs: Any
     ) -> None:
         super().__init__("fodiff_monitor", **kwargs)
+        qos = with_depth(LOCKSTEP, MONITOR_DEPTH)
         self.scenario = scenario
         self.steps = StepAssembler(scenario)
         self.progress = progress
-        self.create_subscription(FieldState, "field/state", self._on_field, LOCKSTEP)
-        self.create_subscription(CoverageState, "coverage/state", self._on_coverage, LOCKSTEP)
+        self.create_subscription(FieldState, "field/state", self._on_field, qos)
+        self.create_subscription(CoverageState, "coverage/state", self._on_coverage, qos)
         for robot_id in range(scenario.robots.count):
             self.create_subscription(
                 ActuatorState,
                 f"actuator_{robot_id}/state",
                 partial(self._on_robot, robot_id),
-                LOCKSTEP,
+                qos,
             )
             self.create_subscription(
                 SprayCommand,
                 f"actuator_{robot_id}/spray",
                 partial(self._on_command, robot_id),
-                LOCKSTEP,
+                qos,
             )
 
     def _on_field(self, message: FieldState) -> None:

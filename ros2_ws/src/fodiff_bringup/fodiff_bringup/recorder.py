@@ -28,6 +28,7 @@ from rosgraph_msgs.msg import Clock
 
 DISCOVERY_PERIOD = 0.25  # wall seconds between looks for new topics
 RECORDER_DEPTH = 1000  # messages a subscription may hold while the recorder is busy
+SCENARIO_KEY = "fodiff.scenario"  # bag custom data: the run's scenario as a parameter file
 
 
 def fodiff_typestore() -> Typestore:
@@ -49,11 +50,17 @@ class RecorderNode(Node):
         self,
         path: str | Path,
         topics: Mapping[str, tuple[str, QoSProfile]] | None = None,
+        scenario_yaml: str | None = None,
         **kwargs: Any,
     ) -> None:
-        """Open the bag; subscribe at once to ``topics`` (name -> type, QoS), later to any other."""
+        """Open the bag; subscribe at once to ``topics`` (name -> type, QoS), later to any other.
+
+        ``scenario_yaml`` (the run's parameter file) is stored as the bag's custom data
+        ``fodiff.scenario``, so that the bag can be read back without knowing the scenario.
+        """
         super().__init__("fodiff_recorder", **kwargs)
         self.path = Path(path)
+        self.scenario_yaml = scenario_yaml
         self.typestore = fodiff_typestore()
         self.writer: Writer | None = Writer(
             self.path, version=9, storage_plugin=StoragePlugin.MCAP
@@ -117,5 +124,7 @@ class RecorderNode(Node):
     def close(self) -> None:
         """Finish the bag (metadata.yaml); the bag is whole after this."""
         if self.writer is not None:
+            if self.scenario_yaml is not None:
+                self.writer.set_custom_data(SCENARIO_KEY, self.scenario_yaml)
             self.writer.close()
             self.writer = None

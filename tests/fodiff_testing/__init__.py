@@ -1,0 +1,1 @@
+"""Helpers shared by fodiff's tests (importable: pyproject puts tests/ on the path)."""
