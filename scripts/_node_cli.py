@@ -15,7 +15,11 @@ from pathlib import Path
 ROS_ARGS = "--ros-args"
 
 
-def parse(description: str, argv: Sequence[str], add_arguments: Callable[[argparse.ArgumentParser], None] | None = None) -> tuple[argparse.Namespace, list[str]]:
+def parse(
+    description: str,
+    argv: Sequence[str],
+    add_arguments: Callable[[argparse.ArgumentParser], None] | None = None,
+) -> tuple[argparse.Namespace, list[str]]:
     """Parse our options; return them and the ROS arguments."""
     argv = list(argv)
     ros = argv[argv.index(ROS_ARGS) + 1 :] if ROS_ARGS in argv else []

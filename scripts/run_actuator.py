@@ -11,6 +11,8 @@ import sys
 
 import _bootstrap  # noqa: F401  (re-executes inside the fodiff environment)
 from _node_cli import parse, ros_argv
+from fodiff_actuator.actuator_node import ActuatorNode
+from fodiff_ros.runner import run_node
 
 
 def _add_id(parser: argparse.ArgumentParser) -> None:
@@ -19,9 +21,6 @@ def _add_id(parser: argparse.ArgumentParser) -> None:
 
 def main() -> int:
     options, ros = parse(__doc__.strip().splitlines()[0], sys.argv[1:], _add_id)
-    from fodiff_actuator.actuator_node import ActuatorNode
-    from fodiff_ros.runner import run_node
-
     node_args = ["-p", f"robot_id:={options.id}", "-r", f"__node:=actuator_{options.id}"]
     return run_node(ActuatorNode, ros_argv([*ros, *node_args]))
 

@@ -10,13 +10,12 @@ import sys
 
 import _bootstrap  # noqa: F401  (re-executes inside the fodiff environment)
 from _node_cli import parse, ros_argv
+from fodiff_field.field_node import FieldNode
+from fodiff_ros.runner import run_node
 
 
 def main() -> int:
     _, ros = parse(__doc__.strip().splitlines()[0], sys.argv[1:])
-    from fodiff_field.field_node import FieldNode
-    from fodiff_ros.runner import run_node
-
     return run_node(FieldNode, ros_argv(ros))
 
 

@@ -6,9 +6,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from fodiff_testing.runs import assert_identical, headless, short
 from fodiff_bringup.bag import read_run
 from fodiff_bringup.launch import run_in_process
+from fodiff_testing.runs import assert_identical, headless, short
 
 pytestmark = pytest.mark.ros
 

@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import pytest
-from fodiff_testing.runs import assert_identical, headless, short
 from fodiff_bringup.launch import run_processes
+from fodiff_testing.runs import assert_identical, headless, short
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 

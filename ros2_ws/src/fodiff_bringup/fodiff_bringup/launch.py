@@ -7,6 +7,7 @@ processes this module started are ever signalled, by their PID.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import subprocess
@@ -124,7 +125,8 @@ def run_in_process(
 
         def over() -> bool:
             failed = any(node.finished and node.exit_code for node in graph)
-            return failed or (all(node.finished for node in graph) and session.monitor.steps.complete)
+            done = all(node.finished for node in graph) and session.monitor.steps.complete
+            return failed or done
 
         session.spin_until(over, started + wall_timeout)
         failures = [
@@ -238,10 +240,8 @@ def _stop(processes: Mapping[str, subprocess.Popen[bytes]]) -> None:
                 process.send_signal(signal_to_send)
         for process in processes.values():
             remaining = max(0.1, deadline - time.monotonic())
-            try:
+            with contextlib.suppress(subprocess.TimeoutExpired):
                 process.wait(timeout=remaining)
-            except subprocess.TimeoutExpired:
-                pass
         if all(process.poll() is not None for process in processes.values()):
             return
         deadline = time.monotonic() + STOP_GRACE

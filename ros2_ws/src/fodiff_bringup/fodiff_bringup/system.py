@@ -75,7 +75,10 @@ class ProgressLine:
 def format_table(result: RunResult) -> str:
     """The paper's Tables 1-2 layout: amount and state L2 norm at t = 1..T s."""
     lines = [f"{'Time (s)':>8}  {'Amount':>12}  {'Norm':>12}"]
-    lines += [f"{row.t:8.1f}  {row.amount:12.6f}  {row.l2_norm_nodal:12.6f}" for row in paper_table(result)]
+    lines += [
+        f"{row.t:8.1f}  {row.amount:12.6f}  {row.l2_norm_nodal:12.6f}"
+        for row in paper_table(result)
+    ]
     return "\n".join(lines)
 
 
@@ -92,15 +95,23 @@ def parser() -> argparse.ArgumentParser:
         help=f"a preset ({', '.join(sorted(PRESETS))}) or a ros__parameters YAML file "
         "(default: static)",
     )
-    result.add_argument("--no-control", action="store_true", help="run without the robots' control")
+    result.add_argument(
+        "--no-control", action="store_true", help="run without the robots' control"
+    )
     layout = result.add_mutually_exclusive_group()
     layout.add_argument("--processes", action="store_true", help="one process per node")
     layout.add_argument(
         "--headless", action="store_true", help="the core's headless driver, no ROS"
     )
-    result.add_argument("--duration", type=float, help="simulated seconds (default: the scenario's)")
-    result.add_argument("--bag", type=Path, help="record every topic to this new MCAP bag folder")
-    result.add_argument("--summary-json", type=Path, help="write samples every 0.2 s to this new file")
+    result.add_argument(
+        "--duration", type=float, help="simulated seconds (default: the scenario's)"
+    )
+    result.add_argument(
+        "--bag", type=Path, help="record every topic to this new MCAP bag folder"
+    )
+    result.add_argument(
+        "--summary-json", type=Path, help="write samples every 0.2 s to this new file"
+    )
     result.add_argument(
         "--realtime-factor",
         type=float,
@@ -130,7 +141,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"run_system: {target} exists already; not overwriting it", file=sys.stderr)
             return 2
     if options.headless and (options.bag or options.realtime_factor):
-        print("run_system: --headless runs without ROS: no --bag, no --realtime-factor", file=sys.stderr)
+        print(
+            "run_system: --headless runs without ROS: no --bag, no --realtime-factor",
+            file=sys.stderr,
+        )
         return 2
     if options.bag is not None:
         options.bag.parent.mkdir(parents=True, exist_ok=True)

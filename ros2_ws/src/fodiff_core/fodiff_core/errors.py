@@ -9,6 +9,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
+import numpy as np
+
 
 class FodiffError(Exception):
     """Base class of every error fodiff_core raises on purpose."""
@@ -42,17 +44,11 @@ def check_real(
     """
     allowed = _interval(low, high, low_open, high_open)
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        try:
-            import numpy as np
-
-            if isinstance(value, np.generic) and np.issubdtype(type(value), np.number):
-                value = value.item()
-            else:
-                raise TypeError
-        except TypeError:
+        if not (isinstance(value, np.generic) and np.issubdtype(type(value), np.number)):
             raise ParameterError(
                 f"{name} = {value!r} is not a real number; allowed range {allowed}"
-            ) from None
+            )
+        value = value.item()
     number = float(value)
     if not math.isfinite(number):
         raise ParameterError(f"{name} = {value!r} is not finite; allowed range {allowed}")
@@ -67,17 +63,9 @@ def check_int(name: str, value: Any, *, low: int | None = None, high: int | None
     """Return ``value`` as an int inside ``[low, high]``, or raise ParameterError."""
     allowed = _interval(low, high, False, False)
     if isinstance(value, bool) or not isinstance(value, int):
-        try:
-            import numpy as np
-
-            if isinstance(value, np.integer):
-                value = int(value)
-            else:
-                raise TypeError
-        except TypeError:
-            raise ParameterError(
-                f"{name} = {value!r} is not an integer; allowed range {allowed}"
-            ) from None
+        if not isinstance(value, np.integer):
+            raise ParameterError(f"{name} = {value!r} is not an integer; allowed range {allowed}")
+        value = int(value)
     if (low is not None and value < low) or (high is not None and value > high):
         raise ParameterError(f"{name} = {value!r} is outside the allowed range {allowed}")
     return int(value)

@@ -21,9 +21,8 @@ from fodiff_core.system import (
 )
 from fodiff_core.system.snapshots import frozen_array
 from fodiff_msgs.msg import ActuatorState, CoverageState, FieldState, RobotCell, SprayCommand
-from geometry_msgs.msg import Point, Vector3
-
 from fodiff_ros.errors import MessageError
+from geometry_msgs.msg import Point, Vector3
 
 FRAME_ID = "map"
 UNITS = ("nodal", "density")

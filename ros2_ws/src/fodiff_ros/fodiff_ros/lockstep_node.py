@@ -12,12 +12,11 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from fodiff_core.scenario import ParamSpec
+from fodiff_ros.errors import MessageError
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.timer import Timer
-
-from fodiff_ros.errors import MessageError
 
 TIMEOUT_SPEC = ParamSpec(
     name="lockstep.timeout",

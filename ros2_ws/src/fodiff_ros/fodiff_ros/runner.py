@@ -12,10 +12,9 @@ from collections.abc import Callable, Sequence
 
 import rclpy
 from fodiff_core.errors import ParameterError
-from rclpy.executors import ExternalShutdownException
-
 from fodiff_ros.executors import make_executor
 from fodiff_ros.lockstep_node import EXIT_BAD_PARAMETER, EXIT_FAILED, LockstepNode
+from rclpy.executors import ExternalShutdownException
 
 # After finishing, keep serving a moment so the last messages reach their subscribers.
 LINGER_SECONDS = 0.5
