@@ -23,15 +23,15 @@ from fodiff_ros.convert import (
 )
 from fodiff_ros.errors import MessageError
 from fodiff_ros.lockstep_node import (
+    COVERAGE_WAIT,
     EXIT_BAD_PARAMETER,
     EXIT_FAILED,
     STARTUP_TIMEOUT_SPEC,
     TIMEOUT_SPEC,
-    UPSTREAM_TIMEOUTS,
     LockstepNode,
     with_sim_time,
 )
-from fodiff_ros.parameters import declare, declare_scenario
+from fodiff_ros.parameters import declare, declare_scenario, reject_unknown
 from fodiff_ros.qos import LOCKSTEP
 from fodiff_ros.runner import main_for
 
@@ -102,6 +102,7 @@ class ActuatorNode(LockstepNode):
         self.timeout = float(options[TIMEOUT_SPEC.name])
         self.startup_timeout = float(options[STARTUP_TIMEOUT_SPEC.name])
         self.duplicate_check = float(options[DUPLICATE_CHECK_SPEC.name])
+        reject_unknown(self)
         self.core = ActuatorStep(self.scenario, self.robot_id)
         self.dt_ns = step_nanoseconds(self.scenario.field.dt)
         self.last_step = self.scenario.n_steps
@@ -162,7 +163,8 @@ class ActuatorNode(LockstepNode):
             elif self.waited() > self.duplicate_check:
                 self._announce()
             return
-        limit = UPSTREAM_TIMEOUTS * self.timeout if self.started else self.startup_timeout
+        # Before step 0 the field itself may wait startup_timeout for the other nodes.
+        limit = COVERAGE_WAIT * self.timeout + (0.0 if self.started else self.startup_timeout)
         if self.waited() > limit:
             self.finish(EXIT_FAILED, f"no CoverageState for step {self.core.step} within {limit} s")
 

@@ -30,7 +30,7 @@
           p1: 0.0  # Neumann/Robin constant P1, concentration per length
           p2: 0.0  # Robin coefficient P2, 1 per length
           value: 0.0  # Dirichlet value, concentration (amount per area)
-      history: "exact"  # memory of the L1 scheme: full history or sum of exponentials
+      history: "soe"  # memory of the L1 scheme: full history or sum of exponentials
       soe_tolerance: 1.0e-09  # relative kernel error of the SOE history, 1
       spray_shape: "gaussian"  # spray footprint g of eq. (10), unit integral
       spray_sigma: 0.05  # standard deviation of the gaussian footprint, length

@@ -7,6 +7,7 @@ gives back the same ``RunResult`` as the live run (and as the headless driver).
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -19,6 +20,7 @@ from fodiff_ros.convert import (
     field_snapshot,
     spray_command_data,
 )
+from fodiff_ros.errors import MessageError
 from fodiff_ros.topics import message_class
 from rclpy.serialization import deserialize_message
 from rosbags.rosbag2 import Reader
@@ -37,19 +39,26 @@ def messages(path: str | Path) -> Iterator[tuple[str, int, Any]]:
 
 
 def read_run(path: str | Path, scenario: Scenario) -> RunResult:
-    """The time series of the run recorded in the bag at ``path``."""
-    settings = scenario.field
+    """The time series of the run recorded in the bag at ``path``.
+
+    Malformed messages (a hostile peer's, which the nodes rejected too) are skipped.
+    """
     steps = StepAssembler(scenario)
     for topic, _, message in messages(path):
-        parts = topic.strip("/").split("/")
-        if parts == ["field", "state"]:
-            steps.add_field(field_snapshot(message, settings.nx, settings.ny, settings.dt))
-        elif parts == ["coverage", "state"]:
-            steps.add_coverage(coverage_snapshot(message, settings.dt))
-        elif len(parts) == 2 and parts[0].startswith("actuator_"):
-            robot_id = int(parts[0].removeprefix("actuator_"))
-            if parts[1] == "state":
-                steps.add_robot(actuator_snapshot(message, robot_id))
-            elif parts[1] == "spray":
-                steps.add_command(spray_command_data(message, robot_id))
+        with contextlib.suppress(MessageError):
+            _add(steps, scenario, topic.strip("/").split("/"), message)
     return steps.result()
+
+
+def _add(steps: StepAssembler, scenario: Scenario, parts: list[str], message: Any) -> None:
+    settings = scenario.field
+    if parts == ["field", "state"]:
+        steps.add_field(field_snapshot(message, settings.nx, settings.ny, settings.dt))
+    elif parts == ["coverage", "state"]:
+        steps.add_coverage(coverage_snapshot(message, settings.dt))
+    elif len(parts) == 2 and parts[0].startswith("actuator_"):
+        robot_id = int(parts[0].removeprefix("actuator_"))
+        if parts[1] == "state":
+            steps.add_robot(actuator_snapshot(message, robot_id))
+        elif parts[1] == "spray":
+            steps.add_command(spray_command_data(message, robot_id))

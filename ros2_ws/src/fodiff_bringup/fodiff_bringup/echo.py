@@ -172,6 +172,6 @@ def main(argv: Sequence[str] | None = None) -> int:
                 return EXIT_USAGE
             return echo_bag(options.bag, topic, printer)
         return echo_live(topic, printer, options.timeout, once=options.once)
-    except BrokenPipeError:  # e.g. piped into head
-        sys.stderr.close()
+    except BrokenPipeError:  # e.g. piped into head: stop quietly
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_OK

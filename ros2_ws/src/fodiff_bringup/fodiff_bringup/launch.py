@@ -48,6 +48,7 @@ class Outcome:
     complete: bool  # every step of the scenario was recorded
     failures: list[str] = field(default_factory=list)  # one line per node that failed
     wall_seconds: float = 0.0
+    rejected: dict[str, int] = field(default_factory=dict)  # node -> malformed messages
 
     @property
     def exit_code(self) -> int:
@@ -112,16 +113,32 @@ def run_in_process(
     node_options: Mapping[str, Any] | None = None,
     progress: Progress | None = None,
     wall_timeout: float = 3600.0,
+    robots: Sequence[int] | None = None,
+    extra_nodes: Callable[[Context], Sequence[Node]] | None = None,
 ) -> Outcome:
-    """All nodes, the monitor and the recorder in one process and one executor."""
+    """All nodes, the monitor and the recorder in one process and one executor.
+
+    Args:
+        scenario: What to run.
+        bag: Where to record (None: no bag).
+        node_options: Extra node parameters, e.g. ``{"lockstep.timeout": 2.0}``.
+        progress: Called with every FieldState.
+        wall_timeout: Longest wall time of the whole run.
+        robots: Robot ids to start actuators for (default all; the others never appear).
+        extra_nodes: Builds more nodes to spin in the same executor (e.g. a test's peers).
+    """
     started = time.monotonic()
     session = _Session(scenario, bag, progress)
     try:
         options = {**(node_options or {}), "lockstep.listeners": session.listeners}
         graph = [
             session.add(node)
-            for node in build_nodes(scenario, session.context, node_options=options)
+            for node in build_nodes(
+                scenario, session.context, node_options=options, robots=robots
+            )
         ]
+        for node in extra_nodes(session.context) if extra_nodes else ():
+            session.add(node)
 
         def over() -> bool:
             failed = any(node.finished and node.exit_code for node in graph)
@@ -139,26 +156,39 @@ def run_in_process(
             session.monitor.steps.complete,
             failures,
             time.monotonic() - started,
+            {node.get_name(): sum(node.rejected.values()) for node in graph},
         )
     finally:
         session.close()
 
 
 def node_commands(
-    parameter_file: Path, robots: Sequence[int], ros_arguments: Sequence[str] = ()
+    parameter_file: Path,
+    robots: Sequence[int],
+    ros_arguments: Sequence[str] = (),
+    field_arguments: Sequence[str] = (),
 ) -> dict[str, list[str]]:
-    """The entry-script command line of every node, by node name."""
+    """The entry-script command line of every node, by node name.
+
+    ``ros_arguments`` go to every node, ``field_arguments`` to the field only (each node
+    refuses parameters it does not declare).
+    """
     scripts = repo_root() / "scripts"
-    base = ["--params", str(parameter_file)]
-    extra = ["--ros-args", *ros_arguments] if ros_arguments else []
+    base = [sys.executable, "--params", str(parameter_file)]
+
+    def command(script: str, *arguments: str, extra: Sequence[str] = ()) -> list[str]:
+        ros = [*ros_arguments, *extra]
+        return [
+            base[0], str(scripts / script), *arguments, *base[1:],
+            *(["--ros-args", *ros] if ros else []),
+        ]
+
     commands = {
-        "field": [sys.executable, str(scripts / "run_field.py"), *base, *extra],
-        "coordinator": [sys.executable, str(scripts / "run_coordinator.py"), *base, *extra],
+        "field": command("run_field.py", extra=field_arguments),
+        "coordinator": command("run_coordinator.py"),
     }
     for robot_id in robots:
-        commands[f"actuator_{robot_id}"] = [
-            sys.executable, str(scripts / "run_actuator.py"), "--id", str(robot_id), *base, *extra
-        ]
+        commands[f"actuator_{robot_id}"] = command("run_actuator.py", "--id", str(robot_id))
     return commands
 
 
@@ -167,6 +197,7 @@ def run_processes(
     *,
     bag: Path | None = None,
     ros_arguments: Sequence[str] = (),
+    field_arguments: Sequence[str] = (),
     progress: Progress | None = None,
     wall_timeout: float = 3600.0,
     order: Sequence[str] | None = None,
@@ -178,6 +209,7 @@ def run_processes(
         scenario: What to run; it reaches the processes as a parameter file.
         bag: Where to record (None: no bag).
         ros_arguments: Extra ``--ros-args`` for every node, e.g. ``-p lockstep.timeout:=3.0``.
+        field_arguments: Extra ``--ros-args`` for the field only, e.g. ``-p realtime_factor:=1.0``.
         progress: Called with every FieldState.
         wall_timeout: Longest wall time of the whole run.
         order: Node names in start order (default: field, coordinator, actuators).
@@ -191,7 +223,8 @@ def run_processes(
         commands = node_commands(
             parameter_file,
             range(scenario.robots.count),
-            [*ros_arguments, "-p", f"lockstep.listeners:={session.listeners}"],
+            ros_arguments,
+            [*field_arguments, "-p", f"lockstep.listeners:={session.listeners}"],
         )
         processes: dict[str, subprocess.Popen[bytes]] = {}
         try:

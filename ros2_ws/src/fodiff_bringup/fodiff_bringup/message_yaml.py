@@ -51,24 +51,26 @@ def sequence_summary(value: Any, kind: Any) -> str:
     return "unknown"
 
 
+def _cut_text(text: str, truncate_length: int | None) -> str:
+    if truncate_length is not None and len(text) > truncate_length:
+        return text[:truncate_length] + "..."
+    return text
+
+
 def _plain(value: Any, kind: Any, truncate_length: int | None, no_arr: bool) -> Any:
     """``value`` as plain Python data (dict, list, str, int, float, bool)."""
-    if isinstance(value, bytes):
-        text = "".join(chr(byte) for byte in value)
-        if truncate_length is not None and len(value) > truncate_length:
-            return text[:truncate_length] + "..."
-        return text
-    if isinstance(value, str):
-        if truncate_length is not None and len(value) > truncate_length:
-            return value[:truncate_length] + "..."
-        return value
+    if isinstance(value, (bytes, str)):
+        text = value if isinstance(value, str) else "".join(chr(byte) for byte in value)
+        return _cut_text(text, truncate_length)
     if isinstance(value, _SEQUENCES):
         if no_arr and kind is not None:
             return sequence_summary(value, kind)
         cut = truncate_length is not None and len(value) > truncate_length
-        items = value[:truncate_length] if cut else value
-        result = [_plain(item, None, truncate_length, no_arr) for item in items]
-        return [*result, "..."] if cut else result
+        items = [
+            _plain(item, None, truncate_length, no_arr)
+            for item in (value[:truncate_length] if cut else value)
+        ]
+        return [*items, "..."] if cut else items
     if isinstance(value, np.generic):
         return value.item()
     if isinstance(value, (bool, int, float)):
@@ -97,13 +99,14 @@ def message_to_yaml(
         truncate_length: Longest sequence or string shown whole; None shows everything.
         no_arr: Replace every sequence by a summary of its type and length.
     """
-    return yaml.safe_dump(
+    text: str = yaml.safe_dump(
         message_fields(message, truncate_length=truncate_length, no_arr=no_arr),
         sort_keys=False,
         default_flow_style=False,
         allow_unicode=True,
         width=sys.maxsize,
     )
+    return text
 
 
 def echo_text(

@@ -38,39 +38,44 @@ class StepAssembler:
     """Gathers the four messages of each step; records a step once all of it is in.
 
     Robot state k arrives before or after FieldState(k) depending on timing, so every part
-    is held by step until the step is complete (a lost robot is simply absent).
+    is held by step until the step is complete (a lost robot is simply absent). The first
+    message of a kind for a step counts, as in the nodes; a repeat is ignored.
     """
 
     def __init__(self, scenario: Scenario) -> None:
         self.scenario = scenario
         self.recorder = SeriesRecorder(scenario.n_steps, scenario.robots.count)
-        self.fields: dict[int, FieldSnapshot] = {}
-        self.coverage: dict[int, CoverageSnapshot] = {}
+        # step -> key -> the first message of that step (key: robot id, or 0 for the field
+        # and the coverage, which have one message per step)
+        self.fields: dict[int, dict[int, FieldSnapshot]] = {}
+        self.coverage: dict[int, dict[int, CoverageSnapshot]] = {}
         self.robots: dict[int, dict[int, ActuatorSnapshot]] = {}
         self.commands: dict[int, dict[int, SprayCommandData]] = {}
         self.recorded = -1
 
     def add_field(self, snapshot: FieldSnapshot) -> None:
-        self.fields[snapshot.step] = snapshot
-        self._record_ready()
+        self._hold(self.fields, snapshot.step, 0, snapshot)
 
     def add_coverage(self, snapshot: CoverageSnapshot) -> None:
-        self.coverage[snapshot.step] = snapshot
-        self._record_ready()
+        self._hold(self.coverage, snapshot.step, 0, snapshot)
 
     def add_robot(self, snapshot: ActuatorSnapshot) -> None:
-        self.robots.setdefault(snapshot.step, {})[snapshot.robot_id] = snapshot
-        self._record_ready()
+        self._hold(self.robots, snapshot.step, snapshot.robot_id, snapshot)
 
     def add_command(self, data: SprayCommandData) -> None:
-        self.commands.setdefault(data.step, {})[data.robot_id] = data
-        self._record_ready()
+        self._hold(self.commands, data.step, data.robot_id, data)
+
+    def _hold(self, parts: dict[int, dict[int, Any]], step: int, key: int, item: Any) -> None:
+        if step > self.recorded:  # else a repeat of a recorded step
+            parts.setdefault(step, {}).setdefault(key, item)
+            self._record_ready()
 
     def _record_ready(self) -> None:
         while True:
             step = self.recorded + 1
-            coverage = self.coverage.get(step)
-            if step not in self.fields or coverage is None:
+            field = self.fields.get(step, {}).get(0)
+            coverage = self.coverage.get(step, {}).get(0)
+            if field is None or coverage is None:
                 return
             ids = [cell.robot_id for cell in coverage.cells]
             robots = self.robots.get(step, {})
@@ -78,13 +83,10 @@ class StepAssembler:
             if not (set(ids) <= set(robots) and set(ids) <= set(commands)):
                 return
             self.recorder.record(
-                self.fields.pop(step),
-                [robots[i] for i in ids],
-                self.coverage.pop(step),
-                [commands[i] for i in ids],
+                field, [robots[i] for i in ids], coverage, [commands[i] for i in ids]
             )
-            self.robots.pop(step, None)
-            self.commands.pop(step, None)
+            for parts in (self.fields, self.coverage, self.robots, self.commands):
+                parts.pop(step, None)
             self.recorded = step
 
     @property

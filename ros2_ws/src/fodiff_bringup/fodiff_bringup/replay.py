@@ -19,6 +19,7 @@ import time
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import rclpy
 from fodiff_ros.qos import graph_topics
@@ -86,7 +87,7 @@ class Player:
 
     def __init__(self, node: Node, types: dict[str, str]) -> None:
         qos = topic_qos(types)
-        self.publishers: dict[str, Publisher] = {
+        self.publishers: dict[str, Publisher[Any]] = {
             topic: node.create_publisher(message_class(type_name), topic, qos[topic])
             for topic, type_name in types.items()
         }

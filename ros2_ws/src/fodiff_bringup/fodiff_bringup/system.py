@@ -164,10 +164,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                 scenario,
                 bag=options.bag,
                 progress=progress,
-                ros_arguments=[
-                    "-p", f"lockstep.timeout:={options.timeout!r}",
-                    "-p", f"realtime_factor:={options.realtime_factor!r}",
-                ],
+                ros_arguments=["-p", f"lockstep.timeout:={options.timeout!r}"],
+                field_arguments=["-p", f"realtime_factor:={options.realtime_factor!r}"],
             )
         else:
             outcome = run_in_process(

@@ -23,13 +23,14 @@ from fodiff_ros.convert import (
 from fodiff_ros.errors import MessageError
 from fodiff_ros.lockstep_node import (
     EXIT_FAILED,
+    FIELD_WAIT,
     STARTUP_TIMEOUT_SPEC,
+    STATE_WAIT,
     TIMEOUT_SPEC,
-    UPSTREAM_TIMEOUTS,
     LockstepNode,
     with_sim_time,
 )
-from fodiff_ros.parameters import declare, declare_scenario
+from fodiff_ros.parameters import declare, declare_scenario, reject_unknown
 from fodiff_ros.qos import LATEST, LOCKSTEP
 from fodiff_ros.runner import main_for
 from visualization_msgs.msg import MarkerArray
@@ -47,6 +48,7 @@ class CoordinatorNode(LockstepNode):
         options = declare(self, (TIMEOUT_SPEC, STARTUP_TIMEOUT_SPEC))
         self.timeout = float(options[TIMEOUT_SPEC.name])
         self.startup_timeout = float(options[STARTUP_TIMEOUT_SPEC.name])
+        reject_unknown(self)
         self.core = CoordinatorStep(self.scenario)
         self.dt_ns = step_nanoseconds(self.scenario.field.dt)
         self.last_step = self.scenario.n_steps
@@ -121,12 +123,11 @@ class CoordinatorNode(LockstepNode):
             return
         step = self.core.step
         if step not in self.fields:
-            # The field itself waits up to one timeout for the robots before it moves on.
-            limit = UPSTREAM_TIMEOUTS * self.timeout if self.started else self.startup_timeout
+            limit = FIELD_WAIT * self.timeout + (0.0 if self.started else self.startup_timeout)
             if self.waited() > limit:
                 self.finish(EXIT_FAILED, f"no FieldState for step {step} within {limit} s")
             return
-        limit = self.timeout  # counted from FieldState(k)'s arrival
+        limit = STATE_WAIT * self.timeout  # counted from FieldState(k)'s arrival
         if self.waited() <= limit:
             return
         held = self.positions.get(step, {})

@@ -21,11 +21,12 @@ from fodiff_ros.convert import field_state_msg, spray_command_data, step_nanosec
 from fodiff_ros.errors import MessageError
 from fodiff_ros.lockstep_node import (
     EXIT_FAILED,
+    SPRAY_WAIT,
     STARTUP_TIMEOUT_SPEC,
     TIMEOUT_SPEC,
     LockstepNode,
 )
-from fodiff_ros.parameters import declare, declare_scenario
+from fodiff_ros.parameters import declare, declare_scenario, reject_unknown
 from fodiff_ros.qos import LATEST, LOCKSTEP
 from fodiff_ros.runner import main_for
 from rosgraph_msgs.msg import Clock
@@ -85,6 +86,7 @@ class FieldNode(LockstepNode):
         self.realtime_factor = float(options[REALTIME_SPEC.name])
         self.image_every = int(options[IMAGE_SPEC.name])
         self.listeners = int(options[LISTENERS_SPEC.name])
+        reject_unknown(self)
         self.core = FieldStep(self.scenario)
         self.dt_ns = step_nanoseconds(self.scenario.field.dt)
         self.last_step = self.scenario.n_steps
@@ -195,10 +197,13 @@ class FieldNode(LockstepNode):
                 self._start()
         elif self.phase is Phase.PACING:
             self._publish_or_pace()
-        elif self.phase is Phase.WAITING and self.waited() > self.timeout:
+        elif self.phase is Phase.WAITING and self.waited() > SPRAY_WAIT * self.timeout:
             missing = sorted(self.live - set(self.sprays))
-            self._declare_lost(missing, f"sent no spray command for step {self.core.step} "
-                               f"within {self.timeout} s")
+            self._declare_lost(
+                missing,
+                f"sent no spray command for step {self.core.step} within "
+                f"{SPRAY_WAIT * self.timeout} s",
+            )
             if not self.live:
                 self.finish(EXIT_FAILED, "every robot is lost")
                 return

@@ -39,8 +39,16 @@ STARTUP_TIMEOUT_SPEC = ParamSpec(
     low_open=True,
 )
 
-# A node waiting for a message that depends on other nodes' timeouts waits this many timeouts.
-UPSTREAM_TIMEOUTS = 3
+# How long each wait is, in multiples of lockstep.timeout T. A wait that depends on another
+# node's wait must outlast it, or a slow robot would make a healthy node look lost:
+# - the coordinator waits T for the robots' states, from FieldState(k)'s arrival;
+# - the field waits 2T for the sprays (the coordinator's T, then the robots' reply);
+# - the coordinator waits 3T for the next FieldState (the field's 2T, and more);
+# - an actuator waits 4T for the next CoverageState (the field's 2T, the coordinator's T).
+STATE_WAIT = 1
+SPRAY_WAIT = 2
+FIELD_WAIT = 3
+COVERAGE_WAIT = 4
 
 # Exit codes of a node process.
 EXIT_OK = 0

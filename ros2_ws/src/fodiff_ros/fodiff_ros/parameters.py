@@ -8,6 +8,7 @@ the core's ParamSpec, which also enforces open bounds that ROS ranges cannot exp
 from __future__ import annotations
 
 import array
+import difflib
 import math
 from collections.abc import Iterable
 from typing import Any
@@ -77,6 +78,24 @@ def declare(node: Node, specs: Iterable[ParamSpec]) -> dict[str, Any]:
             raise ParameterError(f"{spec.name}: {err}") from err
         values[spec.name] = spec.check(_plain(parameter.value))
     return values
+
+
+def reject_unknown(node: Node) -> None:
+    """Refuse parameters given to ``node`` (file or command line) that it never declared.
+
+    ROS ignores such values silently, so a typo in a parameter file would go unnoticed.
+
+    Raises:
+        ParameterError: naming the first unknown parameter and the closest known one.
+    """
+    given = getattr(node, "_parameter_overrides", {})  # rclpy keeps no public view of them
+    unknown = sorted(name for name in given if not node.has_parameter(name))
+    if unknown:
+        close = difflib.get_close_matches(unknown[0], node.get_parameters_by_prefix(""), n=1)
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        raise ParameterError(
+            f"unknown parameter {unknown[0]!r} for node {node.get_name()!r}{hint}"
+        )
 
 
 def declare_scenario(node: Node) -> Scenario:

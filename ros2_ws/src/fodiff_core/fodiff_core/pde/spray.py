@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import lru_cache
+from typing import NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -61,10 +63,30 @@ class Spray:
 Footprint = Callable[[Grid, SprayShape, float, float], FloatArray]
 
 
+class _Nodes(NamedTuple):
+    """A grid's node coordinates and weights, read-only."""
+
+    x: FloatArray
+    y: FloatArray
+    weights_x: FloatArray
+    weights_y: FloatArray
+    weights: FloatArray
+
+
+@lru_cache(maxsize=16)
+def _nodes(grid: Grid) -> _Nodes:
+    # Every robot sprays every step: build the arrays that depend only on the grid once.
+    arrays = (grid.x(), grid.y(), grid.weights_x(), grid.weights_y(), grid.node_weights())
+    for array in arrays:
+        array.setflags(write=False)
+    return _Nodes(*arrays)
+
+
 def _gaussian(grid: Grid, shape: SprayShape, x: float, y: float) -> FloatArray:
     # Separable: g = gx(x) gy(y), so the discrete integral factorises too.
-    gx = grid.weights_x() * np.exp(-0.5 * ((grid.x() - x) / shape.sigma) ** 2)
-    gy = grid.weights_y() * np.exp(-0.5 * ((grid.y() - y) / shape.sigma) ** 2)
+    nodes = _nodes(grid)
+    gx = nodes.weights_x * np.exp(-0.5 * ((nodes.x - x) / shape.sigma) ** 2)
+    gy = nodes.weights_y * np.exp(-0.5 * ((nodes.y - y) / shape.sigma) ** 2)
     return np.outer(gy / gy.sum(), gx / gx.sum())
 
 
@@ -76,10 +98,11 @@ def _delta(grid: Grid, shape: SprayShape, x: float, y: float) -> FloatArray:
 
 
 def _disc(grid: Grid, shape: SprayShape, x: float, y: float) -> FloatArray:
-    distance2 = (grid.x()[np.newaxis, :] - x) ** 2 + (grid.y()[:, np.newaxis] - y) ** 2
+    nodes = _nodes(grid)
+    distance2 = (nodes.x[np.newaxis, :] - x) ** 2 + (nodes.y[:, np.newaxis] - y) ** 2
     inside = distance2 <= shape.radius**2
     inside[round(y * grid.ny), round(x * grid.nx)] = True
-    shares: FloatArray = np.where(inside, grid.node_weights(), 0.0)
+    shares: FloatArray = np.where(inside, nodes.weights, 0.0)
     return shares / float(shares.sum())
 
 

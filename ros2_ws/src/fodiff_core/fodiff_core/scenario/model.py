@@ -78,8 +78,10 @@ class FieldSettings:
     boundary: BoundarySettings = dataclasses.field(
         default_factory=BoundarySettings, metadata=SECTION
     )
+    # SOE by default: O(1) per step instead of O(n); at the default tolerance the paper's
+    # runs agree with the exact history to about 1e-12 relative (tests/core/driver).
     history: str = setting(
-        "exact",
+        "soe",
         "str",
         "memory of the L1 scheme: full history or sum of exponentials",
         choices=("exact", "soe"),

@@ -1,0 +1,100 @@
+"""Node parameters: declared with type, range and description; bad values stop the node."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import pytest
+from fodiff_field.field_node import FieldNode
+from rcl_interfaces.msg import ParameterType
+
+pytestmark = pytest.mark.ros
+
+ROOT = Path(__file__).resolve().parents[2]
+SCENARIO = ROOT / "ros2_ws" / "src" / "fodiff_bringup" / "config" / "static.yaml"
+
+
+def run_script(script: str, *args: str, timeout: float = 60.0) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, str(ROOT / "scripts" / script), "--params", str(SCENARIO), *args],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        env=dict(os.environ),
+        check=False,
+    )
+
+
+def test_parameters_are_declared_with_type_range_and_description(rclpy_context: Any) -> None:
+    node = FieldNode(context=rclpy_context)
+    try:
+        alpha = node.describe_parameter("field.alpha")
+        assert alpha.type == ParameterType.PARAMETER_DOUBLE
+        assert (alpha.floating_point_range[0].from_value, alpha.floating_point_range[0].to_value) == (
+            0.0,
+            1.0,
+        )
+        assert "(0.0, 1.0)" in alpha.additional_constraints
+        assert alpha.description
+        grid = node.describe_parameter("field.nx")
+        assert grid.type == ParameterType.PARAMETER_INTEGER
+        assert grid.integer_range[0].from_value == 2
+        assert node.get_parameter("field.alpha").value == 0.7
+    finally:
+        node.destroy_node()
+
+
+@pytest.mark.parametrize(
+    ("script", "args", "named"),
+    [
+        ("run_field.py", ["--ros-args", "-p", "field.alpha:=1.5"], "field.alpha"),
+        ("run_field.py", ["--ros-args", "-p", "field.alpha:=1"], "field.alpha"),
+        ("run_coordinator.py", ["--ros-args", "-p", "field.k:=-0.01"], "field.k"),
+        ("run_actuator.py", ["--id", "7"], "robot_id"),
+        ("run_actuator.py", ["--id", "0", "--ros-args", "-p", "initial_position:=[1.5, 0.2]"],
+         "initial_position"),
+        (
+            "run_actuator.py",
+            ["--id", "0", "--ros-args", "-p",
+             "robots.initial_positions:=[0.33, 0.33, 0.33, 0.66, 0.66, 0.33, 0.66, 1.2]"],
+            "robots.initial_positions",
+        ),
+        ("run_field.py", ["--ros-args", "-p", "no_such.parameter:=1.0"], "no_such.parameter"),
+    ],
+)
+def test_bad_parameter_stops_the_node_naming_it(script: str, args: list[str], named: str) -> None:
+    completed = run_script(script, *args)
+    assert completed.returncode == 2, completed.stderr
+    assert named in completed.stderr
+    assert "allowed" in completed.stderr or "unknown" in completed.stderr
+
+
+def test_second_actuator_with_the_same_robot_id_stops(tmp_path: Path) -> None:
+    first = subprocess.Popen(
+        [sys.executable, str(ROOT / "scripts" / "run_actuator.py"), "--id", "1",
+         "--params", str(SCENARIO), "--ros-args", "-p", "lockstep.startup_timeout:=60.0"],
+        env=dict(os.environ),
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    try:
+        time.sleep(4.0)  # the first one passes its own duplicate check and announces itself
+        assert first.poll() is None
+        second = run_script(
+            "run_actuator.py", "--id", "1", "--ros-args", "-p", "duplicate_check:=5.0"
+        )
+        assert second.returncode == 2, second.stderr
+        assert "robot_id = 1 is already used" in second.stderr
+        assert first.poll() is None  # the first one is not disturbed
+    finally:
+        first.terminate()
+        try:
+            first.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            first.kill()
+            first.wait(timeout=10)
