@@ -81,3 +81,16 @@ def test_robot_that_never_appears_is_declared_lost_and_the_run_goes_on() -> None
     assert np.isnan(outcome.result.positions[:, 3]).all()
     # The three robots left cover the whole square: robot 3's share goes to the others.
     assert not np.array_equal(reference.centroids[:, :3], headless("static").centroids[:, :3])
+
+
+def test_realtime_factor_paces_the_field_without_changing_the_numbers() -> None:
+    fields: list[Any] = []
+    outcome = run_in_process(
+        short("static"),
+        node_options={"realtime_factor": 1.0},
+        wall_timeout=120.0,
+        on_built=lambda graph: fields.extend(n for n in graph if n.get_name() == "field"),
+    )
+    assert outcome.complete, outcome.failures
+    assert_identical(outcome.result, headless("static"))
+    assert fields[0].paced_steps > 0  # it held steps back to follow the wall clock

@@ -35,10 +35,8 @@ def test_parameters_are_declared_with_type_range_and_description(rclpy_context: 
     try:
         alpha = node.describe_parameter("field.alpha")
         assert alpha.type == ParameterType.PARAMETER_DOUBLE
-        assert (alpha.floating_point_range[0].from_value, alpha.floating_point_range[0].to_value) == (
-            0.0,
-            1.0,
-        )
+        interval = alpha.floating_point_range[0]
+        assert (interval.from_value, interval.to_value) == (0.0, 1.0)
         assert "(0.0, 1.0)" in alpha.additional_constraints
         assert alpha.description
         grid = node.describe_parameter("field.nx")

@@ -22,8 +22,9 @@ setup(
     entry_points={
         "console_scripts": [
             "system = fodiff_bringup.system:main",
-            "recorder = fodiff_bringup.recorder:main",
             "echo = fodiff_bringup.echo:main",
+            "replay = fodiff_bringup.replay:main",
+            "report = fodiff_bringup.report:main",
         ],
     },
 )

@@ -24,6 +24,7 @@ from fodiff_core.driver import RunResult
 from fodiff_core.scenario import Scenario, scenario_yaml
 from fodiff_core.system import FieldSnapshot
 from fodiff_ros.executors import make_executor
+from fodiff_ros.lockstep_node import LockstepNode
 from fodiff_ros.qos import graph_topics
 from rclpy.context import Context
 from rclpy.node import Node
@@ -115,6 +116,7 @@ def run_in_process(
     wall_timeout: float = 3600.0,
     robots: Sequence[int] | None = None,
     extra_nodes: Callable[[Context], Sequence[Node]] | None = None,
+    on_built: Callable[[list[LockstepNode]], None] | None = None,
 ) -> Outcome:
     """All nodes, the monitor and the recorder in one process and one executor.
 
@@ -126,6 +128,7 @@ def run_in_process(
         wall_timeout: Longest wall time of the whole run.
         robots: Robot ids to start actuators for (default all; the others never appear).
         extra_nodes: Builds more nodes to spin in the same executor (e.g. a test's peers).
+        on_built: Called with the graph's nodes (field, coordinator, actuators) once built.
     """
     started = time.monotonic()
     session = _Session(scenario, bag, progress)
@@ -139,6 +142,8 @@ def run_in_process(
         ]
         for node in extra_nodes(session.context) if extra_nodes else ():
             session.add(node)
+        if on_built is not None:
+            on_built(graph)
 
         def over() -> bool:
             failed = any(node.finished and node.exit_code for node in graph)
@@ -248,8 +253,12 @@ def run_processes(
                 )
 
             session.spin_until(over, started + wall_timeout)
+            ended = session.monitor.steps.complete  # else a node failed or time ran out
+        except BaseException:
+            ended = False  # interrupted: stop the nodes at once
+            raise
         finally:
-            _stop(processes)
+            _stop(processes, let_finish=ended)
             session.close()
         failures = [
             f"{name} exited with code {process.returncode}"
@@ -264,17 +273,21 @@ def run_processes(
         )
 
 
-def _stop(processes: Mapping[str, subprocess.Popen[bytes]]) -> None:
-    """End the processes we started: let them finish, then SIGINT, then SIGKILL, by PID."""
-    deadline = time.monotonic() + STOP_GRACE
-    for signal_to_send in (None, signal.SIGINT, signal.SIGKILL):
+def _stop(processes: Mapping[str, subprocess.Popen[bytes]], *, let_finish: bool) -> None:
+    """End the processes we started, by PID: SIGINT, then SIGKILL if one lingers.
+
+    Args:
+        processes: The processes, by node name.
+        let_finish: The run is over: first give the nodes time to exit by themselves.
+    """
+    steps = (None, signal.SIGINT, signal.SIGKILL) if let_finish else (signal.SIGINT, signal.SIGKILL)
+    for signal_to_send in steps:
         for process in processes.values():
             if process.poll() is None and signal_to_send is not None:
                 process.send_signal(signal_to_send)
+        deadline = time.monotonic() + STOP_GRACE
         for process in processes.values():
-            remaining = max(0.1, deadline - time.monotonic())
             with contextlib.suppress(subprocess.TimeoutExpired):
-                process.wait(timeout=remaining)
+                process.wait(timeout=max(0.1, deadline - time.monotonic()))
         if all(process.poll() is not None for process in processes.values()):
             return
-        deadline = time.monotonic() + STOP_GRACE

@@ -1,0 +1,154 @@
+"""replay: a recorded bag's messages come back on their topics, every one, unchanged."""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+from functools import partial
+from typing import Any
+
+import numpy as np
+from fodiff_bringup.bag import messages
+from fodiff_bringup.replay import OTHER_TOPICS, replay, topic_qos
+from fodiff_msgs.msg import CoverageState, FieldState
+from fodiff_ros.qos import LOCKSTEP, with_depth
+from fodiff_testing.waiting import spin_until
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+from tools_support import PROCESS_TIMEOUT, SCRIPTS, Recorded
+
+
+def test_replay_gives_lockstep_topics_the_graphs_transient_local_qos() -> None:
+    qos = topic_qos(["/clock", "/field/state", "/actuator_5/spray", "/other"])
+    assert qos["/field/state"] == LOCKSTEP
+    assert qos["/actuator_5/spray"].durability == DurabilityPolicy.TRANSIENT_LOCAL
+    assert qos["/clock"].durability == DurabilityPolicy.VOLATILE
+    assert qos["/other"] == OTHER_TOPICS
+
+
+def test_replay_republishes_every_field_state_and_clock_of_the_bag(
+    recorded: Recorded, rclpy_context: Any
+) -> None:
+    expected = {
+        m.step: m for topic, _, m in messages(recorded.bag) if topic == "/field/state"
+    }
+    clocks = [m.clock for topic, _, m in messages(recorded.bag) if topic == "/clock"]
+    node = Node("replay_listener", context=rclpy_context)
+    executor = SingleThreadedExecutor(context=rclpy_context)
+    executor.add_node(node)
+    fields: list[FieldState] = []
+    ticks: list[Clock] = []
+    node.create_subscription(FieldState, "/field/state", fields.append, with_depth(LOCKSTEP, 2000))
+    node.create_subscription(
+        Clock,
+        "/clock",
+        ticks.append,
+        QoSProfile(depth=2000, reliability=ReliabilityPolicy.RELIABLE),
+    )
+    player = subprocess.Popen(
+        [
+            sys.executable, str(SCRIPTS / "replay.py"), str(recorded.bag), "--rate", "4",
+            "--wait-for", "/field/state", "/clock", "--wait-timeout", "20",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        spin_until(
+            executor,
+            lambda: (len(fields) >= len(expected) and len(ticks) >= len(clocks))
+            or player.poll() not in (None, 0),
+            timeout=PROCESS_TIMEOUT,
+        )
+        _, stderr = player.communicate(timeout=PROCESS_TIMEOUT)
+        spin_until(executor, lambda: False, timeout=0.2)  # anything still on its way
+    finally:
+        if player.poll() is None:
+            player.kill()
+            player.wait(timeout=PROCESS_TIMEOUT)
+        executor.shutdown()
+        node.destroy_node()
+    assert player.returncode == 0, stderr
+    assert [m.step for m in fields] == sorted(expected)  # every one, once, in order
+    for message in fields:
+        original = expected[message.step]
+        assert message.header.stamp == original.header.stamp
+        assert message.amount == original.amount
+        assert message.l2_norm_nodal == original.l2_norm_nodal
+        assert np.array_equal(
+            np.asarray(message.concentration), np.asarray(original.concentration)
+        )
+    assert len(ticks) == len(clocks) > 0
+    assert [c.clock for c in ticks] == clocks
+
+
+def test_replay_plays_only_the_chosen_topics_and_the_clock(
+    recorded: Recorded, rclpy_context: Any
+) -> None:
+    counts = {"/field/state": 0, "/coverage/state": 0, "/clock": 0}
+    in_bag = dict.fromkeys(counts, 0)
+    for topic, _, _ in messages(recorded.bag):
+        if topic in in_bag:
+            in_bag[topic] += 1
+    node = Node("replay_filter_listener", context=rclpy_context)
+    executor = SingleThreadedExecutor(context=rclpy_context)
+    executor.add_node(node)
+    deep = with_depth(LOCKSTEP, 2000)
+    volatile = QoSProfile(depth=2000, reliability=ReliabilityPolicy.RELIABLE)
+    for topic, kind, qos in (
+        ("/field/state", FieldState, deep),
+        ("/coverage/state", CoverageState, deep),
+        ("/clock", Clock, volatile),
+    ):
+        node.create_subscription(kind, topic, partial(_count, counts, topic), qos)
+    try:
+        code = replay(
+            recorded.bag,
+            rate=0.0,
+            topics=["/coverage/state"],
+            wait_for=["/coverage/state", "/clock"],
+            wait_timeout=20.0,
+            context=rclpy_context,
+        )  # returns once the subscribers acknowledged every message
+        spin_until(executor, lambda: counts["/coverage/state"] >= in_bag["/coverage/state"])
+        spin_until(executor, lambda: counts["/clock"] >= in_bag["/clock"])
+    finally:
+        executor.shutdown()
+        node.destroy_node()
+    assert code == 0
+    assert counts == {**in_bag, "/field/state": 0}
+
+
+def _count(counts: dict[str, int], topic: str, _message: Any) -> None:
+    counts[topic] += 1
+
+
+def test_replay_stops_cleanly_on_ctrl_c(recorded: Recorded, rclpy_context: Any) -> None:
+    node = Node("replay_interrupt_listener", context=rclpy_context)
+    executor = SingleThreadedExecutor(context=rclpy_context)
+    executor.add_node(node)
+    fields: list[FieldState] = []
+    node.create_subscription(FieldState, "/field/state", fields.append, LOCKSTEP)
+    player = subprocess.Popen(
+        [sys.executable, str(SCRIPTS / "replay.py"), str(recorded.bag), "--loop", "--rate", "1"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert spin_until(executor, lambda: bool(fields), timeout=PROCESS_TIMEOUT)
+        player.send_signal(signal.SIGINT)
+        _, stderr = player.communicate(timeout=PROCESS_TIMEOUT)
+    finally:
+        if player.poll() is None:
+            player.kill()
+            player.wait(timeout=PROCESS_TIMEOUT)
+        executor.shutdown()
+        node.destroy_node()
+    assert player.returncode == 130
+    assert "replay: interrupted" in stderr
+    assert "Traceback" not in stderr
