@@ -10,6 +10,9 @@ else
 fi
 _fodiff_root="$(cd "$(dirname "$_fodiff_here")/.." && pwd)"
 
+# colcon's setup scripts read unset variables: relax `set -u` while sourcing them.
+case $- in *u*) _fodiff_nounset=1; set +u ;; *) _fodiff_nounset= ;; esac
+
 if [ ! -f "$_fodiff_root/.venv/bin/activate" ] || [ ! -f "$_fodiff_root/ros2_ws/install/setup.sh" ]; then
   echo "env.sh: fodiff is not set up yet; run $_fodiff_root/scripts/setup.sh" >&2
 else
@@ -32,4 +35,5 @@ else
   export RMW_IMPLEMENTATION="${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
   export FODIFF_ROOT="$_fodiff_root"
 fi
-unset _fodiff_here _fodiff_root
+[ -n "$_fodiff_nounset" ] && set -u
+unset _fodiff_here _fodiff_root _fodiff_nounset

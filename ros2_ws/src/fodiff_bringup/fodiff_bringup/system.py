@@ -19,6 +19,7 @@ from fodiff_core.driver import RunResult, paper_table
 from fodiff_core.errors import ParameterError
 from fodiff_core.scenario import PRESETS, Scenario, load_scenario
 from fodiff_core.system import FieldSnapshot
+from rclpy.executors import ExternalShutdownException
 
 from fodiff_bringup.launch import Outcome, run_in_process, run_processes
 
@@ -171,7 +172,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             outcome = run_in_process(
                 scenario, bag=options.bag, node_options=node_options, progress=progress
             )
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, ExternalShutdownException):  # Ctrl-C: rclpy may raise either
         print("\nrun_system: interrupted; every node stopped, the bag is closed", file=sys.stderr)
         return 130
     for failure in outcome.failures:

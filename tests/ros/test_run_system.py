@@ -1,0 +1,116 @@
+"""scripts/run_system.py: the main job, its outputs, and Ctrl-C."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from fodiff_bringup.bag import read_run
+from fodiff_testing.runs import SHORT_DURATION, assert_identical, headless, short
+
+pytestmark = pytest.mark.ros
+
+ROOT = Path(__file__).resolve().parents[2]
+RUN_SYSTEM = str(ROOT / "scripts" / "run_system.py")
+
+
+def run_system(*args: str, timeout: float = 180.0) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, RUN_SYSTEM, "--scenario", "static", "--duration", str(SHORT_DURATION),
+         *args],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        env=dict(os.environ),
+        check=False,
+    )
+
+
+def test_main_job_prints_the_table_and_writes_json_and_bag(tmp_path: Path) -> None:
+    summary, bag = tmp_path / "run.json", tmp_path / "bag"
+    completed = run_system("--summary-json", str(summary), "--bag", str(bag))
+    assert completed.returncode == 0, completed.stderr
+    reference = headless("static")
+    row = next(line for line in completed.stdout.splitlines() if line.strip().startswith("1.0"))
+    expected = [f"{reference.amount[250]:.6f}", f"{reference.l2_norm_nodal[250]:.6f}"]
+    assert row.split() == ["1.0", *expected]
+    document = json.loads(summary.read_text())
+    assert document["scenario"] == "static"
+    assert document["control"] is True
+    assert [sample["t"] for sample in document["samples"]] == pytest.approx(
+        [0.2 * i for i in range(8)], abs=1e-12
+    )
+    assert document["samples"] == reference.samples()
+    assert_identical(read_run(bag, short("static")), reference)
+
+
+def test_headless_and_processes_layouts_write_the_same_json(tmp_path: Path) -> None:
+    outputs = {}
+    for layout in ("--headless", "--processes"):
+        target = tmp_path / f"{layout.strip('-')}.json"
+        completed = run_system(layout, "--summary-json", str(target))
+        assert completed.returncode == 0, completed.stderr
+        outputs[layout] = json.loads(target.read_text())
+    assert outputs["--headless"] == outputs["--processes"]
+    assert outputs["--headless"]["samples"] == headless("static").samples()
+
+
+def test_existing_outputs_are_never_overwritten(tmp_path: Path) -> None:
+    summary = tmp_path / "run.json"
+    summary.write_text("keep me")
+    completed = run_system("--headless", "--summary-json", str(summary))
+    assert completed.returncode == 2
+    assert "exists already" in completed.stderr
+    assert summary.read_text() == "keep me"
+
+
+def _group_members(group: int) -> list[int]:
+    members = []
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(fields[2]) == group and fields[0] != "Z":
+                members.append(int(entry.name))
+    return members
+
+
+@pytest.mark.slow
+def test_ctrl_c_stops_every_node_and_keeps_the_bag_whole(tmp_path: Path) -> None:
+    bag = tmp_path / "bag"
+    # A terminal's Ctrl-C signals the whole foreground process group: do the same.
+    process = subprocess.Popen(
+        [sys.executable, RUN_SYSTEM, "--processes", "--realtime-factor", "0.5",
+         "--bag", str(bag)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=dict(os.environ),
+        start_new_session=True,
+    )
+    try:
+        deadline = time.monotonic() + 120.0
+        assert process.stderr is not None
+        for line in process.stderr:  # wait until the graph is stepping
+            if line.startswith("t = ") or time.monotonic() > deadline:
+                break
+        os.killpg(process.pid, signal.SIGINT)
+        _, errors = process.communicate(timeout=60.0)
+    finally:
+        if process.poll() is None:
+            os.killpg(process.pid, signal.SIGKILL)
+            process.wait(timeout=10.0)
+    assert process.returncode == 130, errors
+    assert "interrupted" in errors
+    assert _group_members(process.pid) == []  # no node left behind
+    assert (bag / "metadata.yaml").is_file()
+    recorded = read_run(bag, short("static"))
+    assert recorded.amount[1] > 0.0  # the recorded steps are readable
