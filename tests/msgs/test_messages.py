@@ -12,6 +12,7 @@ import pytest
 
 rclpy = pytest.importorskip("rclpy")
 
+from fodiff_testing.processes import stop  # noqa: E402
 from fodiff_testing.waiting import spin_until  # noqa: E402
 from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from rclpy.serialization import deserialize_message, serialize_message  # noqa: E402
@@ -90,9 +91,4 @@ def test_messages_cross_between_two_processes(rclpy_context: Any) -> None:
             assert messages[0] == SAMPLES[name](), name
         executor.shutdown()
     finally:
-        peer.terminate()
-        try:
-            peer.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            peer.kill()
-            peer.wait(timeout=10)
+        stop(peer)

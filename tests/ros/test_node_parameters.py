@@ -11,23 +11,13 @@ from typing import Any
 
 import pytest
 from fodiff_field.field_node import FieldNode
+from fodiff_testing.processes import SCRIPTS, STATIC_YAML, run_script, stop
 from rcl_interfaces.msg import ParameterType
 
 pytestmark = pytest.mark.ros
 
-ROOT = Path(__file__).resolve().parents[2]
-SCENARIO = ROOT / "ros2_ws" / "src" / "fodiff_bringup" / "config" / "static.yaml"
-
-
-def run_script(script: str, *args: str, timeout: float = 60.0) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, str(ROOT / "scripts" / script), "--params", str(SCENARIO), *args],
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-        env=dict(os.environ),
-        check=False,
-    )
+def run_node_script(script: str, *args: str) -> subprocess.CompletedProcess[str]:
+    return run_script(script, "--params", str(STATIC_YAML), *args, timeout=60.0)
 
 
 def test_parameters_are_declared_with_type_range_and_description(rclpy_context: Any) -> None:
@@ -66,7 +56,7 @@ def test_parameters_are_declared_with_type_range_and_description(rclpy_context: 
     ],
 )
 def test_bad_parameter_stops_the_node_naming_it(script: str, args: list[str], named: str) -> None:
-    completed = run_script(script, *args)
+    completed = run_node_script(script, *args)
     assert completed.returncode == 2, completed.stderr
     assert named in completed.stderr
     assert "allowed" in completed.stderr or "unknown" in completed.stderr
@@ -74,8 +64,8 @@ def test_bad_parameter_stops_the_node_naming_it(script: str, args: list[str], na
 
 def test_second_actuator_with_the_same_robot_id_stops(tmp_path: Path) -> None:
     first = subprocess.Popen(
-        [sys.executable, str(ROOT / "scripts" / "run_actuator.py"), "--id", "1",
-         "--params", str(SCENARIO), "--ros-args", "-p", "lockstep.startup_timeout:=60.0"],
+        [sys.executable, str(SCRIPTS / "run_actuator.py"), "--id", "1",
+         "--params", str(STATIC_YAML), "--ros-args", "-p", "lockstep.startup_timeout:=60.0"],
         env=dict(os.environ),
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
@@ -83,16 +73,11 @@ def test_second_actuator_with_the_same_robot_id_stops(tmp_path: Path) -> None:
     try:
         time.sleep(4.0)  # the first one passes its own duplicate check and announces itself
         assert first.poll() is None
-        second = run_script(
+        second = run_node_script(
             "run_actuator.py", "--id", "1", "--ros-args", "-p", "duplicate_check:=5.0"
         )
         assert second.returncode == 2, second.stderr
         assert "robot_id = 1 is already used" in second.stderr
         assert first.poll() is None  # the first one is not disturbed
     finally:
-        first.terminate()
-        try:
-            first.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            first.kill()
-            first.wait(timeout=10)
+        stop(first)

@@ -12,23 +12,18 @@ from pathlib import Path
 
 import pytest
 from fodiff_bringup.bag import read_run
+from fodiff_core.scenario import preset
+from fodiff_testing.processes import SCRIPTS, run_script
 from fodiff_testing.runs import SHORT_DURATION, assert_identical, headless, short
 
 pytestmark = pytest.mark.ros
 
-ROOT = Path(__file__).resolve().parents[2]
-RUN_SYSTEM = str(ROOT / "scripts" / "run_system.py")
+RUN_SYSTEM = str(SCRIPTS / "run_system.py")
 
 
-def run_system(*args: str, timeout: float = 180.0) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, RUN_SYSTEM, "--scenario", "static", "--duration", str(SHORT_DURATION),
-         *args],
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-        env=dict(os.environ),
-        check=False,
+def run_system(*args: str) -> subprocess.CompletedProcess[str]:
+    return run_script(
+        "run_system.py", "--scenario", "static", "--duration", str(SHORT_DURATION), *args
     )
 
 
@@ -99,8 +94,8 @@ def test_ctrl_c_stops_every_node_and_keeps_the_bag_whole(tmp_path: Path) -> None
     try:
         deadline = time.monotonic() + 120.0
         assert process.stderr is not None
-        for line in process.stderr:  # wait until the graph is stepping
-            if line.startswith("t = ") or time.monotonic() > deadline:
+        for line in process.stderr:  # wait until a second of simulated time has passed
+            if line.startswith("t =   1.000") or time.monotonic() > deadline:
                 break
         os.killpg(process.pid, signal.SIGINT)
         _, errors = process.communicate(timeout=60.0)
@@ -112,5 +107,6 @@ def test_ctrl_c_stops_every_node_and_keeps_the_bag_whole(tmp_path: Path) -> None
     assert "interrupted" in errors
     assert _group_members(process.pid) == []  # no node left behind
     assert (bag / "metadata.yaml").is_file()
-    recorded = read_run(bag, short("static"))
-    assert recorded.amount[1] > 0.0  # the recorded steps are readable
+    recorded = read_run(bag, preset("static"))  # the whole 6 s run, cut short by Ctrl-C
+    reference = headless("static")
+    assert recorded.amount[250] == reference.amount[250]  # what was recorded is readable
