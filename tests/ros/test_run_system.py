@@ -109,4 +109,5 @@ def test_ctrl_c_stops_every_node_and_keeps_the_bag_whole(tmp_path: Path) -> None
     assert (bag / "metadata.yaml").is_file()
     recorded = read_run(bag, preset("static"))  # the whole 6 s run, cut short by Ctrl-C
     reference = headless("static")
-    assert recorded.amount[250] == reference.amount[250]  # what was recorded is readable
+    # Ctrl-C came at FieldState(250): the steps before it are whole in the bag.
+    assert recorded.amount[200] == reference.amount[200]

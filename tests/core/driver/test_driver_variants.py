@@ -25,9 +25,13 @@ def test_losing_every_robot_or_an_unknown_one_is_refused():
         run(PRESETS["static"], duration=0.1, lost={7: 1})
 
 
-def test_soe_history_reproduces_the_exact_history_run():
-    soe = Scenario.from_parameters({"field.history": "soe", "field.soe_tolerance": 1e-10})
-    exact = run(Scenario(), duration=1.6)
-    approx = run(soe, duration=1.6)
-    np.testing.assert_allclose(approx.amount, exact.amount, rtol=1e-7, atol=1e-10)
+def test_default_soe_history_reproduces_the_exact_history_run():
+    exact = run(Scenario.from_parameters({"field.history": "exact"}), duration=1.6)
+    approx = run(Scenario(), duration=1.6)  # SOE history, kernel tolerance 1e-9
+    assert Scenario().field.history == "soe"
+    # a relative kernel error of 1e-9 bounds the field's relative error by about as much
+    for series in ("amount", "l2_norm_nodal", "spray_rates", "positions"):
+        np.testing.assert_allclose(
+            getattr(approx, series), getattr(exact, series), rtol=1e-9, atol=1e-12
+        )
     assert not np.array_equal(approx.amount, exact.amount)

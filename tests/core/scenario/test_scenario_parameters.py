@@ -46,7 +46,7 @@ def test_spec_defaults_are_the_papers_static_scenario():
     assert specs["coverage.sensing_radius"] == 0.25
     assert specs["field.spray_sigma"] == 0.05
     assert specs["control.unit"] == "nodal"
-    assert specs["field.history"] == "exact"
+    assert (specs["field.history"], specs["field.soe_tolerance"]) == ("soe", 1e-9)
 
 
 def test_spec_types_match_the_python_types_of_the_defaults():

@@ -37,7 +37,9 @@ def test_field_model_carries_every_field_parameter():
     assert model.history == SOEHistory(tolerance=1e-6)
     assert (model.spray_shape.kind, model.spray_shape.radius) == ("disc", 0.1)
     assert model.clip_negative is False
-    assert field_model(Scenario()).history == ExactHistory()
+    assert field_model(Scenario()).history == SOEHistory(tolerance=1e-9)
+    exact = Scenario.from_parameters({"field.history": "exact"})
+    assert field_model(exact).history == ExactHistory()
     assert sensor_area(scenario) == (1 / 20) * (1 / 10)
 
 

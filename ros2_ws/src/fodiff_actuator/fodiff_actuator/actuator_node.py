@@ -17,7 +17,7 @@ from fodiff_core.system import ActuatorStep
 from fodiff_msgs.msg import ActuatorState, CoverageState, SprayCommand
 from fodiff_ros.convert import (
     actuator_state_msg,
-    coverage_snapshot,
+    coverage_cell,
     spray_command_msg,
     step_nanoseconds,
 )
@@ -127,19 +127,17 @@ class ActuatorNode(LockstepNode):
         if not self.announced or self.finished:
             return
         try:
-            snapshot = coverage_snapshot(message, self.scenario.field.dt)
+            cell = coverage_cell(message, self.robot_id)
         except MessageError as err:
             self.reject("coverage/state", err)
             return
         step = self.core.step
-        if snapshot.step != step:
-            if snapshot.step > step:
-                self.reject("coverage/state", MessageError(f"step {snapshot.step} while at {step}"))
+        if message.step != step:
+            if message.step > step:
+                self.reject("coverage/state", MessageError(f"step {message.step} while at {step}"))
             return
         self.started = True
-        try:
-            cell = snapshot.cell(self.robot_id)
-        except KeyError:
+        if cell is None:
             self.finish(EXIT_FAILED, f"the coordinator declared robot {self.robot_id} lost")
             return
         command = self.core.control(step, cell.centroid, cell.mass, cell.mean)

@@ -15,7 +15,6 @@ from typing import Any
 from fodiff_core.driver import RunResult
 from fodiff_core.scenario import Scenario
 from fodiff_ros.convert import (
-    actuator_snapshot,
     coverage_snapshot,
     field_snapshot,
     spray_command_data,
@@ -56,9 +55,7 @@ def _add(steps: StepAssembler, scenario: Scenario, parts: list[str], message: An
         steps.add_field(field_snapshot(message, settings.nx, settings.ny, settings.dt))
     elif parts == ["coverage", "state"]:
         steps.add_coverage(coverage_snapshot(message, settings.dt))
-    elif len(parts) == 2 and parts[0].startswith("actuator_"):
+    elif len(parts) == 2 and parts[0].startswith("actuator_") and parts[1] == "spray":
+        # the robots' states are not needed: their positions come with the commands
         robot_id = int(parts[0].removeprefix("actuator_"))
-        if parts[1] == "state":
-            steps.add_robot(actuator_snapshot(message, robot_id))
-        elif parts[1] == "spray":
-            steps.add_command(spray_command_data(message, robot_id))
+        steps.add_command(spray_command_data(message, robot_id))

@@ -28,6 +28,7 @@ from fodiff_ros.lockstep_node import LockstepNode
 from fodiff_ros.qos import graph_topics
 from rclpy.context import Context
 from rclpy.node import Node
+from rclpy.task import Future
 
 from fodiff_bringup.graph import build_nodes
 from fodiff_bringup.monitor import MonitorNode
@@ -35,6 +36,9 @@ from fodiff_bringup.recorder import RecorderNode
 
 Progress = Callable[[FieldSnapshot], None]
 
+# Wall seconds between two checks whether a run is over. Checking after every callback
+# instead costs about as much as the callbacks of a step.
+OVER_CHECK_PERIOD = 0.01
 # Wall seconds the processes get to end by themselves after the run, or after a SIGINT.
 STOP_GRACE = 10.0
 # Wall seconds the monitor may still receive messages once every node process has ended.
@@ -95,8 +99,21 @@ class _Session:
         return node
 
     def spin_until(self, done: Callable[[], bool], deadline: float) -> None:
-        while not done() and time.monotonic() < deadline:
-            self.executor.spin_once(timeout_sec=0.05)
+        """Spin until ``done()`` (checked every OVER_CHECK_PERIOD) or the wall ``deadline``."""
+        over: Future[bool] = Future()
+
+        def check() -> None:
+            if not over.done() and done():
+                over.set_result(True)
+
+        timer = self.monitor.steady_timer(OVER_CHECK_PERIOD, check)
+        try:
+            if not done():
+                self.executor.spin_until_future_complete(
+                    over, timeout_sec=max(0.0, deadline - time.monotonic())
+                )
+        finally:
+            self.monitor.destroy_timer(timer)
 
     def close(self) -> None:
         if self.recorder is not None:

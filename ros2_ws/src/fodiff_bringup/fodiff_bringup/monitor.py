@@ -13,15 +13,9 @@ from typing import Any
 
 from fodiff_core.driver import RunResult, SeriesRecorder
 from fodiff_core.scenario import Scenario
-from fodiff_core.system import (
-    ActuatorSnapshot,
-    CoverageSnapshot,
-    FieldSnapshot,
-    SprayCommandData,
-)
-from fodiff_msgs.msg import ActuatorState, CoverageState, FieldState, SprayCommand
+from fodiff_core.system import CoverageSnapshot, FieldSnapshot, SprayCommandData
+from fodiff_msgs.msg import CoverageState, FieldState, SprayCommand
 from fodiff_ros.convert import (
-    actuator_snapshot,
     coverage_snapshot,
     field_snapshot,
     spray_command_data,
@@ -35,10 +29,11 @@ MONITOR_DEPTH = 5000  # messages per topic the monitor may lag behind without lo
 
 
 class StepAssembler:
-    """Gathers the four messages of each step; records a step once all of it is in.
+    """Gathers the three kinds of message of each step; records a step once all of it is in.
 
-    Robot state k arrives before or after FieldState(k) depending on timing, so every part
-    is held by step until the step is complete (a lost robot is simply absent). The first
+    FieldState(k), CoverageState(k) and the robots' SprayCommand(k) (which carry the
+    positions at t_k, so ActuatorState is not needed) arrive in any order, so every part is
+    held by step until the step is complete (a lost robot is simply absent). The first
     message of a kind for a step counts, as in the nodes; a repeat is ignored.
     """
 
@@ -49,7 +44,6 @@ class StepAssembler:
         # and the coverage, which have one message per step)
         self.fields: dict[int, dict[int, FieldSnapshot]] = {}
         self.coverage: dict[int, dict[int, CoverageSnapshot]] = {}
-        self.robots: dict[int, dict[int, ActuatorSnapshot]] = {}
         self.commands: dict[int, dict[int, SprayCommandData]] = {}
         self.recorded = -1
 
@@ -58,9 +52,6 @@ class StepAssembler:
 
     def add_coverage(self, snapshot: CoverageSnapshot) -> None:
         self._hold(self.coverage, snapshot.step, 0, snapshot)
-
-    def add_robot(self, snapshot: ActuatorSnapshot) -> None:
-        self._hold(self.robots, snapshot.step, snapshot.robot_id, snapshot)
 
     def add_command(self, data: SprayCommandData) -> None:
         self._hold(self.commands, data.step, data.robot_id, data)
@@ -78,14 +69,11 @@ class StepAssembler:
             if field is None or coverage is None:
                 return
             ids = [cell.robot_id for cell in coverage.cells]
-            robots = self.robots.get(step, {})
             commands = self.commands.get(step, {})
-            if not (set(ids) <= set(robots) and set(ids) <= set(commands)):
+            if not set(ids) <= set(commands):
                 return
-            self.recorder.record(
-                field, [robots[i] for i in ids], coverage, [commands[i] for i in ids]
-            )
-            for parts in (self.fields, self.coverage, self.robots, self.commands):
+            self.recorder.record(field, coverage, [commands[i] for i in ids])
+            for parts in (self.fields, self.coverage, self.commands):
                 parts.pop(step, None)
             self.recorded = step
 
@@ -100,7 +88,11 @@ class StepAssembler:
 
 
 class MonitorNode(LockstepNode):
-    """Subscribes to every lockstep topic and assembles the run's time series."""
+    """Subscribes to the lockstep topics a run's time series needs and assembles it.
+
+    Not to the robots' states: the spray commands carry the same positions, and every
+    subscriber costs each publish of the topic a delivery.
+    """
 
     def __init__(
         self, scenario: Scenario, progress: Progress | None = None, **kwargs: Any
@@ -113,12 +105,6 @@ class MonitorNode(LockstepNode):
         self.create_subscription(FieldState, "field/state", self._on_field, qos)
         self.create_subscription(CoverageState, "coverage/state", self._on_coverage, qos)
         for robot_id in range(scenario.robots.count):
-            self.create_subscription(
-                ActuatorState,
-                f"actuator_{robot_id}/state",
-                partial(self._on_robot, robot_id),
-                qos,
-            )
             self.create_subscription(
                 SprayCommand,
                 f"actuator_{robot_id}/spray",
@@ -142,12 +128,6 @@ class MonitorNode(LockstepNode):
             self.steps.add_coverage(coverage_snapshot(message, self.scenario.field.dt))
         except MessageError as err:
             self.reject("coverage/state", err)
-
-    def _on_robot(self, robot_id: int, message: ActuatorState) -> None:
-        try:
-            self.steps.add_robot(actuator_snapshot(message, robot_id))
-        except MessageError as err:
-            self.reject(f"actuator_{robot_id}/state", err)
 
     def _on_command(self, robot_id: int, message: SprayCommand) -> None:
         try:

@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 from fodiff_core.system import CoverageSnapshot
-from fodiff_ros.convert import FRAME_ID, sim_time
+from fodiff_ros.convert import stamp
 from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
@@ -23,8 +23,7 @@ def _marker(
     snapshot: CoverageSnapshot, dt_ns: int, namespace: str, ident: int, kind: int
 ) -> Marker:
     marker = Marker()
-    marker.header.stamp = sim_time(snapshot.step, dt_ns)
-    marker.header.frame_id = FRAME_ID
+    stamp(marker.header, snapshot.step, dt_ns)
     marker.ns, marker.id, marker.type, marker.action = namespace, ident, kind, Marker.ADD
     marker.pose.orientation.w = 1.0
     return marker
@@ -37,17 +36,16 @@ def coverage_markers(
     markers = []
     for cell in snapshot.cells:
         outline = _marker(snapshot, dt_ns, "cells", cell.robot_id, Marker.LINE_STRIP)
-        corners = [Point(x=float(x), y=float(y)) for x, y in cell.polygon.tolist()]
+        corners = [Point(x=x, y=y) for x, y in cell.polygon.tolist()]
         outline.points = [*corners, corners[0]] if corners else []
         outline.scale.x = 0.005
         outline.color = _RED
         centroid = _marker(snapshot, dt_ns, "centroids", cell.robot_id, Marker.SPHERE)
-        centroid.pose.position = Point(x=cell.centroid[0], y=cell.centroid[1])
+        centroid.pose.position.x, centroid.pose.position.y = cell.centroid
         centroid.scale.x = centroid.scale.y = centroid.scale.z = 0.03
         centroid.color = _RED
         robot = _marker(snapshot, dt_ns, "robots", cell.robot_id, Marker.SPHERE)
-        x, y = positions[cell.robot_id]
-        robot.pose.position = Point(x=x, y=y)
+        robot.pose.position.x, robot.pose.position.y = positions[cell.robot_id]
         robot.scale.x = robot.scale.y = robot.scale.z = 0.04
         robot.color = _BLUE
         markers += [outline, centroid, robot]

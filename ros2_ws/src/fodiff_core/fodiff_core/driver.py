@@ -20,7 +20,6 @@ import numpy.typing as npt
 from fodiff_core.errors import ParameterError, check_int, check_real
 from fodiff_core.scenario import Scenario, steps_in
 from fodiff_core.system import (
-    ActuatorSnapshot,
     ActuatorStep,
     CoordinatorStep,
     CoverageSnapshot,
@@ -140,6 +139,8 @@ class SeriesRecorder:
     """Preallocated time series, filled one step at a time (the driver's and the monitor's).
 
     Robot rows are indexed by robot id; a robot absent from a step (lost) leaves NaN there.
+    The positions at ``t_k`` come from the spray commands of step k, which carry them (the
+    position where the robot sprays), so a watcher needs no robot states.
     """
 
     def __init__(self, n_steps: int, robots: int) -> None:
@@ -152,21 +153,16 @@ class SeriesRecorder:
         self.refreshed = np.zeros(rows, dtype=np.bool_)
 
     def record(
-        self,
-        field: FieldSnapshot,
-        robots: list[ActuatorSnapshot],
-        coverage: CoverageSnapshot,
-        commands: list[SprayCommandData],
+        self, field: FieldSnapshot, coverage: CoverageSnapshot, commands: list[SprayCommandData]
     ) -> None:
         k = field.step
         self.t[k] = field.t
         for name, series in self.metrics.items():
             series[k] = getattr(field, name)
-        for robot in robots:
-            self.positions[k, robot.robot_id] = robot.position
         for cell in coverage.cells:
             self.centroids[k, cell.robot_id] = cell.centroid
         for command in commands:
+            self.positions[k, command.robot_id] = command.position
             self.spray_rates[k, command.robot_id] = command.rate
         self.refreshed[k] = coverage.refreshed
 
@@ -236,7 +232,7 @@ def run(
         for actuator in live:  # 3. SprayCommand(k), then ActuatorState(k+1)
             cell = coverage.cell(actuator.robot_id)
             commands.append(actuator.control(k, cell.centroid, cell.mass, cell.mean))
-        recorder.record(snapshot, states, coverage, commands)
+        recorder.record(snapshot, coverage, commands)
         if k == n_steps:
             break
         robots.update({actuator.robot_id: actuator.advance() for actuator in live})

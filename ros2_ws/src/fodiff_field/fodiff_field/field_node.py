@@ -106,6 +106,7 @@ class FieldNode(LockstepNode):
             )
         self.phase = Phase.DISCOVERING
         self._wall_start = 0.0
+        self.paced_steps = 0  # steps held back to follow the wall clock
         self.steady_timer(0.002 if self.realtime_factor > 0 else 0.02, self._tick)
 
     # --- protocol ---------------------------------------------------------------------------
@@ -142,6 +143,8 @@ class FieldNode(LockstepNode):
         if self.realtime_factor > 0:
             due = self._wall_start + self.core.step * self.scenario.field.dt / self.realtime_factor
             if time.monotonic() < due:
+                if self.phase is not Phase.PACING:
+                    self.paced_steps += 1
                 self.phase = Phase.PACING
                 return
         self._publish_state()

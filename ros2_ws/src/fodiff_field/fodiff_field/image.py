@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 from fodiff_core.system import FieldSnapshot
-from fodiff_ros.convert import FRAME_ID, sim_time
+from fodiff_ros.convert import stamp
 from sensor_msgs.msg import Image
 
 
@@ -16,8 +16,7 @@ def field_image(snapshot: FieldSnapshot, dt_ns: int) -> Image:
     """The sensors of ``snapshot`` as a 32FC1 image."""
     width, height = snapshot.nx - 1, snapshot.ny - 1
     image = Image()
-    image.header.stamp = sim_time(snapshot.step, dt_ns)
-    image.header.frame_id = FRAME_ID
+    stamp(image.header, snapshot.step, dt_ns)
     image.height, image.width = height, width
     image.encoding = "32FC1"
     image.is_bigendian = 0

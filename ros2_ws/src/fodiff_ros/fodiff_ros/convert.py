@@ -11,7 +11,6 @@ import array
 import math
 
 import numpy as np
-from builtin_interfaces.msg import Time
 from fodiff_core.system import (
     ActuatorSnapshot,
     CellReport,
@@ -22,16 +21,21 @@ from fodiff_core.system import (
 from fodiff_core.system.snapshots import frozen_array
 from fodiff_msgs.msg import ActuatorState, CoverageState, FieldState, RobotCell, SprayCommand
 from fodiff_ros.errors import MessageError
-from geometry_msgs.msg import Point, Vector3
+from geometry_msgs.msg import Point
+from std_msgs.msg import Header
 
 FRAME_ID = "map"
 UNITS = ("nodal", "density")
 
 
-def sim_time(step: int, dt_ns: int) -> Time:
-    """The stamp of step ``step``: ``step * dt`` in integer nanoseconds."""
-    seconds, nanoseconds = divmod(step * dt_ns, 1_000_000_000)
-    return Time(sec=seconds, nanosec=nanoseconds)
+def stamp(header: Header, step: int, dt_ns: int) -> None:
+    """Stamp ``header`` with step ``step`` (``step * dt`` in integer nanoseconds), frame map.
+
+    Fills the header every message is built with rather than building a new Time: messages
+    are built every step, and each rosidl object costs microseconds.
+    """
+    header.stamp.sec, header.stamp.nanosec = divmod(step * dt_ns, 1_000_000_000)
+    header.frame_id = FRAME_ID
 
 
 def step_nanoseconds(dt: float) -> int:
@@ -46,10 +50,11 @@ def _finite(value: float, what: str) -> float:
 
 
 def _in_square(x: float, y: float, what: str) -> tuple[float, float]:
-    x, y = _finite(x, f"{what}.x"), _finite(y, f"{what}.y")
-    if not (0.0 <= x <= 1.0 and 0.0 <= y <= 1.0):
-        raise MessageError(f"{what} = ({x!r}, {y!r}) is outside the unit square")
-    return (x, y)
+    if 0.0 <= x <= 1.0 and 0.0 <= y <= 1.0:  # false for NaN too
+        return (float(x), float(y))
+    _finite(x, f"{what}.x")
+    _finite(y, f"{what}.y")
+    raise MessageError(f"{what} = ({x!r}, {y!r}) is outside the unit square")
 
 
 def _doubles(values: np.ndarray) -> array.array:
@@ -64,8 +69,7 @@ def _doubles(values: np.ndarray) -> array.array:
 def field_state_msg(snapshot: FieldSnapshot, dt_ns: int) -> FieldState:
     """FieldState of a field snapshot."""
     message = FieldState()
-    message.header.stamp = sim_time(snapshot.step, dt_ns)
-    message.header.frame_id = FRAME_ID
+    stamp(message.header, snapshot.step, dt_ns)
     message.step = snapshot.step
     message.nx, message.ny = snapshot.nx, snapshot.ny
     message.x_min, message.x_max, message.y_min, message.y_max = 0.0, 1.0, 0.0, 1.0
@@ -113,12 +117,11 @@ def field_snapshot(message: FieldState, nx: int, ny: int, dt: float) -> FieldSna
 def actuator_state_msg(snapshot: ActuatorSnapshot, dt_ns: int) -> ActuatorState:
     """ActuatorState of an actuator snapshot."""
     message = ActuatorState()
-    message.header.stamp = sim_time(snapshot.step, dt_ns)
-    message.header.frame_id = FRAME_ID
+    stamp(message.header, snapshot.step, dt_ns)
     message.step = snapshot.step
     message.robot_id = snapshot.robot_id
-    message.position = Point(x=snapshot.position[0], y=snapshot.position[1], z=0.0)
-    message.velocity = Vector3(x=snapshot.velocity[0], y=snapshot.velocity[1], z=0.0)
+    message.position.x, message.position.y = snapshot.position
+    message.velocity.x, message.velocity.y = snapshot.velocity
     message.sprayed = snapshot.sprayed
     return message
 
@@ -149,11 +152,10 @@ def actuator_snapshot(message: ActuatorState, robot_id: int) -> ActuatorSnapshot
 def spray_command_msg(data: SprayCommandData, dt_ns: int) -> SprayCommand:
     """SprayCommand of a spray command."""
     message = SprayCommand()
-    message.header.stamp = sim_time(data.step, dt_ns)
-    message.header.frame_id = FRAME_ID
+    stamp(message.header, data.step, dt_ns)
     message.step = data.step
     message.robot_id = data.robot_id
-    message.position = Point(x=data.position[0], y=data.position[1], z=0.0)
+    message.position.x, message.position.y = data.position
     message.rate = data.rate
     return message
 
@@ -184,8 +186,7 @@ def spray_command_data(message: SprayCommand, robot_id: int) -> SprayCommandData
 def coverage_state_msg(snapshot: CoverageSnapshot, dt_ns: int) -> CoverageState:
     """CoverageState of a coverage snapshot."""
     message = CoverageState()
-    message.header.stamp = sim_time(snapshot.step, dt_ns)
-    message.header.frame_id = FRAME_ID
+    stamp(message.header, snapshot.step, dt_ns)
     message.step = snapshot.step
     message.centroids_refreshed = snapshot.refreshed
     message.unit = snapshot.unit
@@ -193,13 +194,35 @@ def coverage_state_msg(snapshot: CoverageSnapshot, dt_ns: int) -> CoverageState:
     for report in snapshot.cells:
         cell = RobotCell()
         cell.robot_id = report.robot_id
-        cell.centroid = Point(x=report.centroid[0], y=report.centroid[1], z=0.0)
+        cell.centroid.x, cell.centroid.y = report.centroid
         cell.mass = report.mass
         cell.mean_concentration = report.mean
-        cell.polygon = [Point(x=float(x), y=float(y), z=0.0) for x, y in report.polygon.tolist()]
+        cell.polygon = [Point(x=x, y=y) for x, y in report.polygon.tolist()]
         cells.append(cell)
     message.cells = cells
     return message
+
+
+def _checked_cells(message: CoverageState) -> list[RobotCell]:
+    """The cells of a CoverageState whose unit and robot ids are sound."""
+    if message.unit not in UNITS:
+        raise MessageError(f"CoverageState unit {message.unit!r} is not one of {UNITS}")
+    ids = [cell.robot_id for cell in message.cells]
+    if ids != sorted(set(ids)):
+        raise MessageError(f"CoverageState robot ids {ids} are not increasing and unique")
+    return message.cells
+
+
+def _cell_report(cell: RobotCell) -> CellReport:
+    polygon = np.array([(p.x, p.y) for p in cell.polygon], dtype=np.float64).reshape(-1, 2)
+    polygon.flags.writeable = False
+    return CellReport(
+        robot_id=cell.robot_id,
+        centroid=_in_square(cell.centroid.x, cell.centroid.y, "centroid"),
+        mass=_finite(cell.mass, "mass"),
+        mean=_finite(cell.mean_concentration, "mean_concentration"),
+        polygon=polygon,
+    )
 
 
 def coverage_snapshot(message: CoverageState, dt: float) -> CoverageSnapshot:
@@ -209,27 +232,26 @@ def coverage_snapshot(message: CoverageState, dt: float) -> CoverageSnapshot:
         MessageError: an unknown unit, repeated or unsorted robot ids, centroids outside the
             square, non-finite values.
     """
-    if message.unit not in UNITS:
-        raise MessageError(f"CoverageState unit {message.unit!r} is not one of {UNITS}")
-    ids = [cell.robot_id for cell in message.cells]
-    if ids != sorted(set(ids)):
-        raise MessageError(f"CoverageState robot ids {ids} are not increasing and unique")
-    reports = tuple(
-        CellReport(
-            robot_id=cell.robot_id,
-            centroid=_in_square(cell.centroid.x, cell.centroid.y, "centroid"),
-            mass=_finite(cell.mass, "mass"),
-            mean=_finite(cell.mean_concentration, "mean_concentration"),
-            polygon=frozen_array(
-                np.array([(p.x, p.y) for p in cell.polygon], dtype=np.float64).reshape(-1, 2)
-            ),
-        )
-        for cell in message.cells
-    )
     return CoverageSnapshot(
         step=message.step,
         t=message.step * dt,
         refreshed=message.centroids_refreshed,
         unit=message.unit,
-        cells=reports,
+        cells=tuple(_cell_report(cell) for cell in _checked_cells(message)),
     )
+
+
+def coverage_cell(message: CoverageState, robot_id: int) -> CellReport | None:
+    """The report of robot ``robot_id``'s cell in a CoverageState; None if it is not there.
+
+    An actuator uses its own cell only: converting the others' polygons too would cost it
+    microseconds per vertex every step, so only this cell's values are converted (and checked).
+
+    Raises:
+        MessageError: an unknown unit, repeated or unsorted robot ids, or a centroid outside
+            the square or non-finite values in this robot's cell.
+    """
+    for cell in _checked_cells(message):
+        if cell.robot_id == robot_id:
+            return _cell_report(cell)
+    return None

@@ -1,0 +1,132 @@
+"""Speed of the whole system: the 6 s static scenario headless, in one process, per process.
+
+The three layouts run side by side in one run (the machine is shared and noisy: compare the
+ratios, not the absolute numbers). For the ROS layouts the stepping time runs from the
+monitor's receipt of FieldState(0) to that of FieldState(n), so process start and discovery
+are left out (they are printed apart); the headless driver's time is its whole ``run``.
+
+Targets (speed issue): all nodes in one process at least 2x real time (stepping under 3 s for
+the 6 s scenario), one process per node at least real time (under 6 s).
+
+Run from the repository root, inside the environment (``source scripts/env.sh``):
+    python benchmarks/bench_system.py [--repeat N] [--scenario static]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from fodiff_bringup.launch import Outcome, run_in_process, run_processes
+from fodiff_core import driver
+from fodiff_core.scenario import Scenario, preset
+from fodiff_core.system import FieldSnapshot
+
+ONE_PROCESS_TARGET = 2.0  # real-time factor
+PROCESSES_TARGET = 1.0
+
+
+@dataclass(frozen=True)
+class Timing:
+    """One run of one layout."""
+
+    stepping: float  # wall seconds of the n steps
+    total: float  # wall seconds of the whole call, start-up included
+
+
+class StepClock:
+    """Progress hook noting when FieldState(0) and FieldState(n) reached the monitor."""
+
+    def __init__(self, n_steps: int) -> None:
+        self.n_steps = n_steps
+        self.first: float | None = None
+        self.last: float | None = None
+
+    def __call__(self, snapshot: FieldSnapshot) -> None:
+        if snapshot.step == 0 and self.first is None:
+            self.first = time.perf_counter()
+        elif snapshot.step == self.n_steps and self.last is None:
+            self.last = time.perf_counter()
+
+    def stepping(self) -> float:
+        if self.first is None or self.last is None:
+            raise RuntimeError("the run did not reach its last step")
+        return self.last - self.first
+
+
+def headless(scenario: Scenario) -> Timing:
+    start = time.perf_counter()
+    driver.run(scenario)
+    seconds = time.perf_counter() - start
+    return Timing(seconds, seconds)
+
+
+def on_graph(launcher: Callable[..., Outcome]) -> Callable[[Scenario], Timing]:
+    def timed(scenario: Scenario) -> Timing:
+        clock = StepClock(scenario.n_steps)
+        start = time.perf_counter()
+        outcome = launcher(scenario, progress=clock, wall_timeout=300.0)
+        total = time.perf_counter() - start
+        if not outcome.complete or outcome.failures:
+            raise RuntimeError(f"{launcher.__name__} failed: {outcome.failures}")
+        return Timing(clock.stepping(), total)
+
+    return timed
+
+
+LAYOUTS: dict[str, Callable[[Scenario], Timing]] = {
+    "headless": headless,
+    "one process": on_graph(run_in_process),
+    "processes": on_graph(run_processes),
+}
+
+
+def main() -> None:
+    """Run every layout ``--repeat`` times, interleaved; print the medians and the ratios."""
+    options = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    options.add_argument("--repeat", type=int, default=3, help="runs of each layout (default 3)")
+    options.add_argument("--scenario", default="static", help="preset name (default static)")
+    arguments = options.parse_args()
+    # A domain of its own: other ROS processes on this machine must not join the runs. The
+    # test suite takes the domains 10 to 232 and plain ROS sessions 0, so take one of 1 to 9.
+    os.environ["ROS_DOMAIN_ID"] = str(1 + os.getpid() % 9)
+    os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    scenario = preset(arguments.scenario)
+    duration = scenario.run.duration
+    runs: dict[str, list[Timing]] = {name: [] for name in LAYOUTS}
+    for _ in range(arguments.repeat):
+        for name, layout in LAYOUTS.items():  # interleaved, so the load hits all alike
+            runs[name].append(layout(scenario))
+    print(
+        f"{scenario.run.name}: {scenario.n_steps} steps, {duration} s simulated, median of "
+        f"{arguments.repeat} interleaved runs, ROS_DOMAIN_ID={os.environ['ROS_DOMAIN_ID']}"
+    )
+    print(
+        f"{'layout':>12}  {'stepping s':>10}  {'steps/s':>8}  {'x real time':>11}  {'total s':>8}"
+    )
+    stepping = {}
+    for name, timings in runs.items():
+        seconds = statistics.median(timing.stepping for timing in timings)
+        total = statistics.median(timing.total for timing in timings)
+        stepping[name] = seconds
+        print(
+            f"{name:>12}  {seconds:10.3f}  {scenario.n_steps / seconds:8.0f}  "
+            f"{duration / seconds:11.2f}  {total:8.2f}"
+        )
+    base = stepping["headless"]
+    print(
+        f"ratios of stepping time: one process / headless = {stepping['one process'] / base:.2f}, "
+        f"processes / headless = {stepping['processes'] / base:.2f}"
+    )
+    for name, target in (("one process", ONE_PROCESS_TARGET), ("processes", PROCESSES_TARGET)):
+        factor = duration / stepping[name]
+        verdict = "met" if factor >= target else "NOT met"
+        print(f"target {name} >= {target:g}x real time: {verdict} ({factor:.2f}x)")
+
+
+if __name__ == "__main__":
+    main()
