@@ -54,7 +54,7 @@ def coverage_state() -> CoverageState:
         cell.centroid = Point(x=0.25 + 0.5 * (robot % 2), y=0.25 + 0.5 * (robot // 2), z=0.0)
         cell.mass = 1.5 * robot
         cell.mean_concentration = 0.001 * robot
-        cell.polygon = [Point(x=0.0, y=0.0), Point(x=0.5, y=0.0), Point(x=0.5, y=0.5)]
+        cell.polygon = [0.0, 0.0, 0.5, 0.0, 0.5, 0.5]
         cells.append(cell)
     message.cells = cells
     return message

@@ -40,7 +40,7 @@ def coverage_state(cells: int = 4) -> CoverageState:
             centroid=Point(x=0.25 + 0.5 * (robot % 2), y=0.25, z=0.0),
             mass=1.5 * robot,
             mean_concentration=0.001 * robot,
-            polygon=[Point(x=0.0, y=0.0), Point(x=0.5, y=0.0), Point(x=0.5, y=0.5)],
+            polygon=[0.0, 0.0, 0.5, 0.0, 0.5, 0.5],
         )
         for robot in range(cells)
     ]
@@ -88,8 +88,7 @@ def test_coverage_state_yaml_nests_cells_and_cuts_long_lists() -> None:
     assert cells[-1] == "..."
     assert list(cells[1]) == list(RobotCell.get_fields_and_field_types())
     assert cells[1]["centroid"] == {"x": 0.75, "y": 0.25, "z": 0.0}
-    corner, edge = {"x": 0.0, "y": 0.0, "z": 0.0}, {"x": 0.5, "y": 0.0, "z": 0.0}
-    assert cells[1]["polygon"] == [corner, edge, "..."]
+    assert cells[1]["polygon"] == [0.0, 0.0, "..."]
     assert document["header"]["frame_id"] == "ma..."  # strings are cut too
     summary = yaml.safe_load(message_to_yaml(coverage_state(), no_arr=True))
     assert summary["cells"] == "<sequence type: fodiff_msgs/msg/RobotCell, length: 4>"

@@ -142,6 +142,7 @@ class ActuatorNode(LockstepNode):
             return
         command = self.core.control(step, cell.centroid, cell.mass, cell.mean)
         self.spray_publisher.publish(spray_command_msg(command, self.dt_ns))
+        self.report(command)
         self.progressed()
         if step >= self.last_step:
             self.finish(reason=f"run complete at step {step}")

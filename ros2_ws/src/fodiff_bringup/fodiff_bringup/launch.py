@@ -69,12 +69,18 @@ def repo_root() -> Path:
 class _Session:
     """One rclpy context with the monitor and, optionally, the recorder in it."""
 
-    def __init__(self, scenario: Scenario, bag: Path | None, progress: Progress | None) -> None:
+    def __init__(
+        self, scenario: Scenario, bag: Path | None, progress: Progress | None, *, subscribe: bool
+    ) -> None:
+        """Create the context, the monitor (listening if ``subscribe``) and the recorder."""
         self.context = Context()
         rclpy.init(context=self.context)
         self.executor = make_executor(self.context)
         self.nodes: list[Node] = []
-        self.monitor = self.add(MonitorNode(scenario, progress, context=self.context))
+        self.monitor = self.add(
+            MonitorNode(scenario, progress, subscribe=subscribe, context=self.context)
+        )
+        self.subscribing = subscribe
         self.recorder = (
             self.add(
                 RecorderNode(
@@ -91,7 +97,7 @@ class _Session:
     @property
     def listeners(self) -> int:
         """Subscribers of field/state this session adds (the field waits for them)."""
-        return 1 if self.recorder is None else 2
+        return int(self.subscribing) + int(self.recorder is not None)
 
     def add(self, node: Any) -> Any:
         self.nodes.append(node)
@@ -137,6 +143,9 @@ def run_in_process(
 ) -> Outcome:
     """All nodes, the monitor and the recorder in one process and one executor.
 
+    The monitor takes the snapshots straight from the nodes (they still exchange messages
+    among themselves), so watching costs no message deliveries.
+
     Args:
         scenario: What to run.
         bag: Where to record (None: no bag).
@@ -148,7 +157,7 @@ def run_in_process(
         on_built: Called with the graph's nodes (field, coordinator, actuators) once built.
     """
     started = time.monotonic()
-    session = _Session(scenario, bag, progress)
+    session = _Session(scenario, bag, progress, subscribe=False)
     try:
         options = {**(node_options or {}), "lockstep.listeners": session.listeners}
         graph = [
@@ -157,6 +166,7 @@ def run_in_process(
                 scenario, session.context, node_options=options, robots=robots
             )
         ]
+        session.monitor.watch(graph)
         for node in extra_nodes(session.context) if extra_nodes else ():
             session.add(node)
         if on_built is not None:
@@ -241,7 +251,7 @@ def run_processes(
     with tempfile.TemporaryDirectory(prefix="fodiff-") as scratch:
         parameter_file = Path(scratch) / "scenario.yaml"
         parameter_file.write_text(scenario_yaml(scenario), encoding="utf-8")
-        session = _Session(scenario, bag, progress)
+        session = _Session(scenario, bag, progress, subscribe=True)
         commands = node_commands(
             parameter_file,
             range(scenario.robots.count),

@@ -7,7 +7,7 @@ object the headless driver returns (and can be compared with it number for numbe
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from functools import partial
 from typing import Any
 
@@ -88,23 +88,52 @@ class StepAssembler:
 
 
 class MonitorNode(LockstepNode):
-    """Subscribes to the lockstep topics a run's time series needs and assembles it.
+    """Assembles a run's time series from the lockstep topics, or from taps on its nodes.
 
-    Not to the robots' states: the spray commands carry the same positions, and every
-    subscriber costs each publish of the topic a delivery.
+    With ``subscribe`` it listens like any node (other processes); not to the robots'
+    states, since the spray commands carry the same positions and every subscriber costs each
+    publish a delivery. Without, :meth:`watch` taps nodes in this process: they hand over the
+    very snapshots they publish, and no message is decoded twice.
     """
 
     def __init__(
-        self, scenario: Scenario, progress: Progress | None = None, **kwargs: Any
+        self,
+        scenario: Scenario,
+        progress: Progress | None = None,
+        *,
+        subscribe: bool = True,
+        **kwargs: Any,
     ) -> None:
         super().__init__("fodiff_monitor", **kwargs)
-        qos = with_depth(LOCKSTEP, MONITOR_DEPTH)
         self.scenario = scenario
         self.steps = StepAssembler(scenario)
         self.progress = progress
+        if subscribe:
+            self._subscribe()
+
+    def watch(self, nodes: Sequence[LockstepNode]) -> None:
+        """Take the snapshots ``nodes`` publish straight from them (same process)."""
+        for node in nodes:
+            node.observers.append(self._observe)
+
+    def _observe(self, snapshot: Any) -> None:
+        if isinstance(snapshot, FieldSnapshot):
+            self._add_field(snapshot)
+        elif isinstance(snapshot, CoverageSnapshot):
+            self.steps.add_coverage(snapshot)
+        elif isinstance(snapshot, SprayCommandData):
+            self.steps.add_command(snapshot)
+
+    def _add_field(self, snapshot: FieldSnapshot) -> None:
+        self.steps.add_field(snapshot)
+        if self.progress is not None:
+            self.progress(snapshot)
+
+    def _subscribe(self) -> None:
+        qos = with_depth(LOCKSTEP, MONITOR_DEPTH)
         self.create_subscription(FieldState, "field/state", self._on_field, qos)
         self.create_subscription(CoverageState, "coverage/state", self._on_coverage, qos)
-        for robot_id in range(scenario.robots.count):
+        for robot_id in range(self.scenario.robots.count):
             self.create_subscription(
                 SprayCommand,
                 f"actuator_{robot_id}/spray",
@@ -119,9 +148,7 @@ class MonitorNode(LockstepNode):
         except MessageError as err:
             self.reject("field/state", err)
             return
-        self.steps.add_field(snapshot)
-        if self.progress is not None:
-            self.progress(snapshot)
+        self._add_field(snapshot)
 
     def _on_coverage(self, message: CoverageState) -> None:
         try:

@@ -128,7 +128,7 @@ def final_state(path: Path) -> FinalState:
         y=y,
         concentration=phi.copy(),
         polygons=tuple(
-            np.array([(p.x, p.y) for p in cell.polygon], dtype=np.float64).reshape(-1, 2)
+            np.frombuffer(cell.polygon, dtype=np.float64).reshape(-1, 2)
             for cell in coverage.cells
         ),
         centroids=np.array(

@@ -110,6 +110,7 @@ class CoordinatorNode(LockstepNode):
         live_positions = {i: positions[i].position for i in sorted(self.live)}
         snapshot = self.core.update(step, field.sensors, live_positions)
         self.coverage_publisher.publish(coverage_state_msg(snapshot, self.dt_ns))
+        self.report(snapshot)
         if snapshot.refreshed or step % self.scenario.cvt_steps == 0:
             self.marker_publisher.publish(coverage_markers(snapshot, live_positions, self.dt_ns))
         del self.fields[step]

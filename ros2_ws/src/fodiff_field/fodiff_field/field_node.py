@@ -155,6 +155,7 @@ class FieldNode(LockstepNode):
         clock.clock.sec, clock.clock.nanosec = divmod(snapshot.step * self.dt_ns, 1_000_000_000)
         self.clock_publisher.publish(clock)
         self.state_publisher.publish(field_state_msg(snapshot, self.dt_ns))
+        self.report(snapshot)
         if self.image_every and snapshot.step % self.image_every == 0:
             self.image_publisher.publish(field_image(snapshot, self.dt_ns))
         self.phase = Phase.WAITING

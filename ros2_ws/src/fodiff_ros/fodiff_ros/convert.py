@@ -21,7 +21,6 @@ from fodiff_core.system import (
 from fodiff_core.system.snapshots import frozen_array
 from fodiff_msgs.msg import ActuatorState, CoverageState, FieldState, RobotCell, SprayCommand
 from fodiff_ros.errors import MessageError
-from geometry_msgs.msg import Point
 from std_msgs.msg import Header
 
 FRAME_ID = "map"
@@ -197,7 +196,7 @@ def coverage_state_msg(snapshot: CoverageSnapshot, dt_ns: int) -> CoverageState:
         cell.centroid.x, cell.centroid.y = report.centroid
         cell.mass = report.mass
         cell.mean_concentration = report.mean
-        cell.polygon = [Point(x=x, y=y) for x, y in report.polygon.tolist()]
+        cell.polygon = _doubles(report.polygon.ravel())
         cells.append(cell)
     message.cells = cells
     return message
@@ -214,7 +213,13 @@ def _checked_cells(message: CoverageState) -> list[RobotCell]:
 
 
 def _cell_report(cell: RobotCell) -> CellReport:
-    polygon = np.array([(p.x, p.y) for p in cell.polygon], dtype=np.float64).reshape(-1, 2)
+    coordinates = np.frombuffer(cell.polygon, dtype=np.float64)
+    if coordinates.size % 2 or not np.isfinite(coordinates).all():
+        raise MessageError(
+            f"polygon of robot {cell.robot_id} is not finite (x, y) pairs: "
+            f"{coordinates.size} values"
+        )
+    polygon = coordinates.reshape(-1, 2).copy()
     polygon.flags.writeable = False
     return CellReport(
         robot_id=cell.robot_id,
@@ -244,8 +249,7 @@ def coverage_snapshot(message: CoverageState, dt: float) -> CoverageSnapshot:
 def coverage_cell(message: CoverageState, robot_id: int) -> CellReport | None:
     """The report of robot ``robot_id``'s cell in a CoverageState; None if it is not there.
 
-    An actuator uses its own cell only: converting the others' polygons too would cost it
-    microseconds per vertex every step, so only this cell's values are converted (and checked).
+    An actuator uses its own cell only, so only this cell's values are converted (and checked).
 
     Raises:
         MessageError: an unknown unit, repeated or unsorted robot ids, or a centroid outside

@@ -69,6 +69,8 @@ class LockstepNode(Node):
         self.finished = False
         self.exit_code = EXIT_OK
         self.rejected: Counter[str] = Counter()
+        # Called with every snapshot the node publishes (an in-process monitor's tap).
+        self.observers: list[Callable[[Any], None]] = []
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._last_progress = time.monotonic()
 
@@ -83,6 +85,11 @@ class LockstepNode(Node):
     def waited(self) -> float:
         """Wall seconds since the protocol last moved on."""
         return time.monotonic() - self._last_progress
+
+    def report(self, snapshot: Any) -> None:
+        """Hand a snapshot this node just published to its observers."""
+        for observer in self.observers:
+            observer(snapshot)
 
     def reject(self, topic: str, error: MessageError) -> None:
         """Count and log a malformed message; the node goes on."""
