@@ -20,7 +20,6 @@ from fodiff_ros.convert import (
     field_snapshot,
     spray_command_data,
 )
-from fodiff_ros.errors import MessageError
 from fodiff_ros.lockstep_node import LockstepNode
 from fodiff_ros.qos import LOCKSTEP, with_depth
 
@@ -143,21 +142,18 @@ class MonitorNode(LockstepNode):
 
     def _on_field(self, message: FieldState) -> None:
         settings = self.scenario.field
-        try:
-            snapshot = field_snapshot(message, settings.nx, settings.ny, settings.dt)
-        except MessageError as err:
-            self.reject("field/state", err)
-            return
-        self._add_field(snapshot)
+        snapshot = self.accept(
+            "field/state", field_snapshot, message, settings.nx, settings.ny, settings.dt
+        )
+        if snapshot is not None:
+            self._add_field(snapshot)
 
     def _on_coverage(self, message: CoverageState) -> None:
-        try:
-            self.steps.add_coverage(coverage_snapshot(message, self.scenario.field.dt))
-        except MessageError as err:
-            self.reject("coverage/state", err)
+        snapshot = self.accept("coverage/state", coverage_snapshot, message, self.scenario.field.dt)
+        if snapshot is not None:
+            self.steps.add_coverage(snapshot)
 
     def _on_command(self, robot_id: int, message: SprayCommand) -> None:
-        try:
-            self.steps.add_command(spray_command_data(message, robot_id))
-        except MessageError as err:
-            self.reject(f"actuator_{robot_id}/spray", err)
+        data = self.accept(f"actuator_{robot_id}/spray", spray_command_data, message, robot_id)
+        if data is not None:
+            self.steps.add_command(data)

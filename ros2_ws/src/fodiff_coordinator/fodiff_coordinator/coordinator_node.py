@@ -20,7 +20,6 @@ from fodiff_ros.convert import (
     field_snapshot,
     step_nanoseconds,
 )
-from fodiff_ros.errors import MessageError
 from fodiff_ros.lockstep_node import (
     EXIT_FAILED,
     FIELD_WAIT,
@@ -71,12 +70,10 @@ class CoordinatorNode(LockstepNode):
 
     def _on_field(self, message: FieldState) -> None:
         settings = self.scenario.field
-        try:
-            snapshot = field_snapshot(message, settings.nx, settings.ny, settings.dt)
-        except MessageError as err:
-            self.reject("field/state", err)
-            return
-        if snapshot.step < self.core.step or snapshot.step in self.fields:
+        snapshot = self.accept(
+            "field/state", field_snapshot, message, settings.nx, settings.ny, settings.dt
+        )
+        if snapshot is None or snapshot.step < self.core.step or snapshot.step in self.fields:
             return  # already handled (a repeat delivered late)
         self.fields[snapshot.step] = snapshot
         self.started = True
@@ -84,13 +81,8 @@ class CoordinatorNode(LockstepNode):
         self._compute_ready()
 
     def _on_actuator(self, robot_id: int, message: ActuatorState) -> None:
-        topic = f"actuator_{robot_id}/state"
-        try:
-            snapshot = actuator_snapshot(message, robot_id)
-        except MessageError as err:
-            self.reject(topic, err)
-            return
-        if robot_id not in self.live or snapshot.step < self.core.step:
+        snapshot = self.accept(f"actuator_{robot_id}/state", actuator_snapshot, message, robot_id)
+        if snapshot is None or robot_id not in self.live or snapshot.step < self.core.step:
             return
         self.positions.setdefault(snapshot.step, {}).setdefault(robot_id, snapshot)
         self._compute_ready()

@@ -164,12 +164,8 @@ class FieldNode(LockstepNode):
 
     def _on_spray(self, robot_id: int, message: SprayCommand) -> None:
         topic = f"actuator_{robot_id}/spray"
-        try:
-            command = spray_command_data(message, robot_id)
-        except MessageError as err:
-            self.reject(topic, err)
-            return
-        if robot_id not in self.live or command.step < self.core.step:
+        command = self.accept(topic, spray_command_data, message, robot_id)
+        if command is None or robot_id not in self.live or command.step < self.core.step:
             return  # a lost robot, or a repeat delivered late: not part of this step
         if command.step > self.core.step or robot_id in self.sprays:
             self.reject(topic, MessageError(f"unexpected command for step {command.step}"))

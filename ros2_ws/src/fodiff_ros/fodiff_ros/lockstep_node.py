@@ -9,7 +9,7 @@ from __future__ import annotations
 import time
 from collections import Counter
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import Any, TypeVar
 
 from fodiff_core.scenario import ParamSpec
 from fodiff_ros.errors import MessageError
@@ -17,6 +17,8 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.timer import Timer
+
+T = TypeVar("T")
 
 TIMEOUT_SPEC = ParamSpec(
     name="lockstep.timeout",
@@ -90,6 +92,14 @@ class LockstepNode(Node):
         """Hand a snapshot this node just published to its observers."""
         for observer in self.observers:
             observer(snapshot)
+
+    def accept(self, topic: str, convert: Callable[..., T], *args: Any) -> T | None:
+        """``convert(*args)`` of a message from ``topic``; None once rejected and counted."""
+        try:
+            return convert(*args)
+        except MessageError as err:
+            self.reject(topic, err)
+            return None
 
     def reject(self, topic: str, error: MessageError) -> None:
         """Count and log a malformed message; the node goes on."""
