@@ -62,6 +62,16 @@ DUPLICATE_CHECK_SPEC = ParamSpec(
 )
 
 
+# The actuator's own parameters, besides the scenario's.
+OPTIONS = (
+    ROBOT_ID_SPEC,
+    INITIAL_POSITION_SPEC,
+    DUPLICATE_CHECK_SPEC,
+    TIMEOUT_SPEC,
+    STARTUP_TIMEOUT_SPEC,
+)
+
+
 def _placed(scenario: Scenario, robot_id: int, position: tuple[float, ...]) -> Scenario:
     """The scenario with robot ``robot_id`` starting at ``position`` (if one is given)."""
     if not position:
@@ -85,16 +95,7 @@ class ActuatorNode(LockstepNode):
         robot_id = _robot_id_override(kwargs)
         super().__init__(f"actuator_{robot_id}" if robot_id is not None else "actuator", **kwargs)
         scenario = declare_scenario(self)
-        options = declare(
-            self,
-            (
-                ROBOT_ID_SPEC,
-                INITIAL_POSITION_SPEC,
-                DUPLICATE_CHECK_SPEC,
-                TIMEOUT_SPEC,
-                STARTUP_TIMEOUT_SPEC,
-            ),
-        )
+        options = declare(self, OPTIONS)
         self.robot_id = int(options[ROBOT_ID_SPEC.name])
         self.scenario = _placed(
             scenario, self.robot_id, tuple(options[INITIAL_POSITION_SPEC.name])

@@ -27,14 +27,29 @@ from rosbags.rosbag2 import Reader
 from fodiff_bringup.monitor import StepAssembler
 
 
+def topic_types(path: str | Path) -> dict[str, str]:
+    """Topic -> message type of every topic in the bag."""
+    with Reader(Path(path)) as reader:
+        return {connection.topic: connection.msgtype for connection in reader.connections}
+
+
+def records(path: str | Path, topics: set[str] | None = None) -> Iterator[tuple[str, int, bytes]]:
+    """(topic, timestamp in ns, CDR bytes) of the bag's messages on ``topics`` (None: all)."""
+    with Reader(Path(path)) as reader:
+        wanted = [
+            connection
+            for connection in reader.connections
+            if topics is None or connection.topic in topics
+        ]
+        for connection, timestamp, data in reader.messages(connections=wanted):
+            yield connection.topic, timestamp, bytes(data)
+
+
 def messages(path: str | Path) -> Iterator[tuple[str, int, Any]]:
     """(topic, timestamp in ns, rclpy message) of every message in the bag, in bag order."""
-    with Reader(Path(path)) as reader:
-        classes = {
-            connection.id: message_class(connection.msgtype) for connection in reader.connections
-        }
-        for connection, timestamp, data in reader.messages():
-            yield connection.topic, timestamp, deserialize_message(data, classes[connection.id])
+    classes = {topic: message_class(kind) for topic, kind in topic_types(path).items()}
+    for topic, timestamp, data in records(path):
+        yield topic, timestamp, deserialize_message(data, classes[topic])
 
 
 def read_run(path: str | Path, scenario: Scenario) -> RunResult:

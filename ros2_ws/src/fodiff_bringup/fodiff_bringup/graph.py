@@ -10,9 +10,12 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+from fodiff_actuator import actuator_node
 from fodiff_actuator.actuator_node import ActuatorNode
+from fodiff_coordinator import coordinator_node
 from fodiff_coordinator.coordinator_node import CoordinatorNode
-from fodiff_core.scenario import Scenario
+from fodiff_core.scenario import ParamSpec, Scenario
+from fodiff_field import field_node
 from fodiff_field.field_node import FieldNode
 from fodiff_ros.lockstep_node import LockstepNode
 from rclpy.context import Context
@@ -47,27 +50,25 @@ def build_nodes(
     extra = dict(node_options or {})
     field = FieldNode(
         context=context,
-        parameter_overrides=shared + overrides(_only(extra, FIELD_OPTIONS)),
+        parameter_overrides=shared + overrides(_only(extra, field_node.OPTIONS)),
     )
     coordinator = CoordinatorNode(
         context=context,
-        parameter_overrides=shared + overrides(_only(extra, COMMON_OPTIONS)),
+        parameter_overrides=shared + overrides(_only(extra, coordinator_node.OPTIONS)),
     )
     actuators = [
         ActuatorNode(
             context=context,
             parameter_overrides=shared
-            + overrides({"robot_id": robot_id, "duplicate_check": 0.0})
-            + overrides(_only(extra, COMMON_OPTIONS)),
+            + overrides(_only(extra, actuator_node.OPTIONS))
+            + overrides({"robot_id": robot_id, "duplicate_check": 0.0}),
         )
         for robot_id in (range(scenario.robots.count) if robots is None else robots)
     ]
     return [field, coordinator, *actuators]
 
 
-COMMON_OPTIONS = ("lockstep.timeout", "lockstep.startup_timeout")
-FIELD_OPTIONS = (*COMMON_OPTIONS, "realtime_factor", "image_every", "lockstep.listeners")
-
-
-def _only(values: Mapping[str, Any], names: Sequence[str]) -> dict[str, Any]:
+def _only(values: Mapping[str, Any], specs: Sequence[ParamSpec]) -> dict[str, Any]:
+    """The entries of ``values`` that name one of ``specs`` (a node's own parameters)."""
+    names = {spec.name for spec in specs}
     return {name: value for name, value in values.items() if name in names}

@@ -16,7 +16,7 @@ import os
 import re
 import sys
 import time
-from collections.abc import Callable, Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -30,7 +30,8 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from rosbags.rosbag2 import Reader
+
+from fodiff_bringup.bag import records, topic_types
 
 CLOCK = "/clock"
 OTHER_TOPICS = QoSProfile(
@@ -62,24 +63,6 @@ def topic_qos(topics: Iterable[str]) -> dict[str, QoSProfile]:
     robots = [int(match.group(1)) for name in names if (match := _ACTUATOR.match(name))]
     known = graph_topics(max(robots, default=-1) + 1)
     return {name: known[name][1] if name in known else OTHER_TOPICS for name in names}
-
-
-def bag_records(path: Path, topics: set[str] | None) -> Iterator[tuple[str, int, bytes]]:
-    """(topic, timestamp in ns, CDR bytes) of the bag's messages on ``topics`` (None: all)."""
-    with Reader(path) as reader:
-        wanted = [
-            connection
-            for connection in reader.connections
-            if topics is None or connection.topic in topics
-        ]
-        for connection, timestamp, data in reader.messages(connections=wanted):
-            yield connection.topic, timestamp, bytes(data)
-
-
-def bag_types(path: Path) -> dict[str, str]:
-    """Topic -> message type of every topic in the bag."""
-    with Reader(path) as reader:
-        return {connection.topic: connection.msgtype for connection in reader.connections}
 
 
 class Player:
@@ -159,7 +142,7 @@ def replay(
         wait_timeout: Wall seconds to wait for them.
         context: An initialised rclpy context to use (None: a new one, shut down after).
     """
-    types = bag_types(path)
+    types = topic_types(path)
     selected = None if topics is None else {*topics, CLOCK} & set(types)
     own_context = context is None
     if context is None:
@@ -174,7 +157,7 @@ def replay(
                   file=sys.stderr)
             return EXIT_FAILED
         while True:
-            played = player.play(bag_records(path, selected), rate)
+            played = player.play(records(path, selected), rate)
             print(
                 f"replay: published {sum(played.counts.values())} messages on "
                 f"{len(played.counts)} topics, up to t = {played.last_time_ns * 1e-9:.3f} s",

@@ -36,6 +36,9 @@ from visualization_msgs.msg import MarkerArray
 
 from fodiff_coordinator.markers import coverage_markers
 
+# The coordinator's own parameters, besides the scenario's.
+OPTIONS = (TIMEOUT_SPEC, STARTUP_TIMEOUT_SPEC)
+
 
 class CoordinatorNode(LockstepNode):
     """Turns FieldState(k) and the robots' ActuatorState(k) into CoverageState(k)."""
@@ -44,7 +47,7 @@ class CoordinatorNode(LockstepNode):
         kwargs["parameter_overrides"] = with_sim_time(kwargs.get("parameter_overrides"))
         super().__init__("coordinator", **kwargs)
         self.scenario = declare_scenario(self)
-        options = declare(self, (TIMEOUT_SPEC, STARTUP_TIMEOUT_SPEC))
+        options = declare(self, OPTIONS)
         self.timeout = float(options[TIMEOUT_SPEC.name])
         self.startup_timeout = float(options[STARTUP_TIMEOUT_SPEC.name])
         reject_unknown(self)

@@ -17,7 +17,7 @@ from typing import Any
 from fodiff_core.scenario import ParamSpec
 from fodiff_core.system import FieldStep, SprayCommandData
 from fodiff_msgs.msg import FieldState, SprayCommand
-from fodiff_ros.convert import field_state_msg, spray_command_data, step_nanoseconds
+from fodiff_ros.convert import clock_msg, field_state_msg, spray_command_data, step_nanoseconds
 from fodiff_ros.errors import MessageError
 from fodiff_ros.lockstep_node import (
     EXIT_FAILED,
@@ -63,6 +63,10 @@ IMAGE_SPEC = ParamSpec(
 )
 
 
+# The field's own parameters, besides the scenario's.
+OPTIONS = (TIMEOUT_SPEC, STARTUP_TIMEOUT_SPEC, REALTIME_SPEC, IMAGE_SPEC, LISTENERS_SPEC)
+
+
 class Phase(Enum):
     """Where the field is in the protocol."""
 
@@ -78,9 +82,7 @@ class FieldNode(LockstepNode):
     def __init__(self, **kwargs: Any) -> None:
         super().__init__("field", **kwargs)
         self.scenario = declare_scenario(self)
-        options = declare(
-            self, (TIMEOUT_SPEC, STARTUP_TIMEOUT_SPEC, REALTIME_SPEC, IMAGE_SPEC, LISTENERS_SPEC)
-        )
+        options = declare(self, OPTIONS)
         self.timeout = float(options[TIMEOUT_SPEC.name])
         self.startup_timeout = float(options[STARTUP_TIMEOUT_SPEC.name])
         self.realtime_factor = float(options[REALTIME_SPEC.name])
@@ -151,9 +153,7 @@ class FieldNode(LockstepNode):
 
     def _publish_state(self) -> None:
         snapshot = self.core.state()
-        clock = Clock()
-        clock.clock.sec, clock.clock.nanosec = divmod(snapshot.step * self.dt_ns, 1_000_000_000)
-        self.clock_publisher.publish(clock)
+        self.clock_publisher.publish(clock_msg(snapshot.step, self.dt_ns))
         self.state_publisher.publish(field_state_msg(snapshot, self.dt_ns))
         self.report(snapshot)
         if self.image_every and snapshot.step % self.image_every == 0:

@@ -11,6 +11,7 @@ import array
 import math
 
 import numpy as np
+from builtin_interfaces.msg import Time
 from fodiff_core.system import (
     ActuatorSnapshot,
     CellReport,
@@ -21,20 +22,33 @@ from fodiff_core.system import (
 from fodiff_core.system.snapshots import frozen_array
 from fodiff_msgs.msg import ActuatorState, CoverageState, FieldState, RobotCell, SprayCommand
 from fodiff_ros.errors import MessageError
+from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Header
 
 FRAME_ID = "map"
 UNITS = ("nodal", "density")
 
 
-def stamp(header: Header, step: int, dt_ns: int) -> None:
-    """Stamp ``header`` with step ``step`` (``step * dt`` in integer nanoseconds), frame map.
+def set_time(time: Time, step: int, dt_ns: int) -> None:
+    """Set ``time`` to step ``step``'s simulated time ``step * dt``, in integer nanoseconds.
 
-    Fills the header every message is built with rather than building a new Time: messages
+    Fills the Time every message is built with rather than building a new one: messages
     are built every step, and each rosidl object costs microseconds.
     """
-    header.stamp.sec, header.stamp.nanosec = divmod(step * dt_ns, 1_000_000_000)
+    time.sec, time.nanosec = divmod(step * dt_ns, 1_000_000_000)
+
+
+def stamp(header: Header, step: int, dt_ns: int) -> None:
+    """Stamp ``header`` with step ``step``'s simulated time, frame map."""
+    set_time(header.stamp, step, dt_ns)
     header.frame_id = FRAME_ID
+
+
+def clock_msg(step: int, dt_ns: int) -> Clock:
+    """The /clock message of step ``step``."""
+    message = Clock()
+    set_time(message.clock, step, dt_ns)
+    return message
 
 
 def step_nanoseconds(dt: float) -> int:
