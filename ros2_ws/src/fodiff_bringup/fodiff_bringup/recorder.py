@@ -67,7 +67,6 @@ class RecorderNode(Node):
         )
         self.writer.open()
         self.connections: dict[str, Connection] = {}
-        self.counts: dict[str, int] = {}
         self.skipped: set[str] = set()
         self.sim_time_ns = 0
         self._raw_subscriptions: list[Any] = []
@@ -98,7 +97,6 @@ class RecorderNode(Node):
         self.connections[topic] = self.writer.add_connection(
             topic, type_name, typestore=self.typestore
         )
-        self.counts[topic] = 0
         on_message = self._on_clock if topic == "/clock" else self._on_message
         self._raw_subscriptions.append(
             self.create_subscription(
@@ -119,7 +117,6 @@ class RecorderNode(Node):
         if self.writer is None:
             return  # closed: the run is over
         self.writer.write(self.connections[topic], self.sim_time_ns, data)
-        self.counts[topic] += 1
 
     def close(self) -> None:
         """Finish the bag (metadata.yaml); the bag is whole after this."""

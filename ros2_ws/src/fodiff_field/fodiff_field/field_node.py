@@ -94,7 +94,6 @@ class FieldNode(LockstepNode):
         self.last_step = self.scenario.n_steps
         self.live = set(range(self.scenario.robots.count))
         self.sprays: dict[int, SprayCommandData] = {}
-        self.lost: list[int] = []
 
         self.clock_publisher = self.create_publisher(Clock, "/clock", LATEST)
         self.state_publisher = self.create_publisher(FieldState, "field/state", LOCKSTEP)
@@ -119,15 +118,18 @@ class FieldNode(LockstepNode):
             for info in self.get_subscriptions_info_by_topic("field/state")
         )
 
+    def _undiscovered_robots(self) -> list[int]:
+        return [i for i in sorted(self.live) if self.count_publishers(f"actuator_{i}/spray") < 1]
+
     def _discovered(self) -> bool:
         if not self._coordinator_discovered():
             return False
         if self.count_subscribers("field/state") < 1 + self.listeners:
             return False
-        return all(self.count_publishers(f"actuator_{i}/spray") >= 1 for i in self.live)
+        return not self._undiscovered_robots()
 
     def _start(self) -> None:
-        missing = [i for i in sorted(self.live) if self.count_publishers(f"actuator_{i}/spray") < 1]
+        missing = self._undiscovered_robots()
         if not self._coordinator_discovered():
             self.finish(EXIT_FAILED, f"no coordinator appeared within {self.startup_timeout} s")
             return
@@ -189,7 +191,6 @@ class FieldNode(LockstepNode):
             self.get_logger().error(f"robot {robot_id} {why}: declared lost, the run goes on")
             self.live.discard(robot_id)
             self.sprays.pop(robot_id, None)
-            self.lost.append(robot_id)
 
     def _tick(self) -> None:
         if self.phase is Phase.DISCOVERING:
