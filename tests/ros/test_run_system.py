@@ -11,8 +11,7 @@ import time
 from pathlib import Path
 
 import pytest
-from fodiff_bringup.bag import read_run
-from fodiff_core.scenario import preset
+from fodiff_bringup.bag import messages, read_run
 from fodiff_testing.processes import SCRIPTS, run_script
 from fodiff_testing.runs import SHORT_DURATION, assert_identical, headless, short
 
@@ -107,7 +106,14 @@ def test_ctrl_c_stops_every_node_and_keeps_the_bag_whole(tmp_path: Path) -> None
     assert "interrupted" in errors
     assert _group_members(process.pid) == []  # no node left behind
     assert (bag / "metadata.yaml").is_file()
-    recorded = read_run(bag, preset("static"))  # the whole 6 s run, cut short by Ctrl-C
+    # The bag is whole: it reads to its end, and the fields recorded before Ctrl-C are the
+    # run's (the field waits for the recorder before step 0, so none of them is missing; the
+    # last few may still have been in flight when the monitor showed t = 1 s).
+    amounts = {
+        message.step: message.amount
+        for topic, _, message in messages(bag)
+        if topic == "/field/state"
+    }
     reference = headless("static")
-    # Ctrl-C came at FieldState(250): the steps before it are whole in the bag.
-    assert recorded.amount[200] == reference.amount[200]
+    assert len(amounts) >= 200
+    assert [amounts[k] for k in range(200)] == reference.amount[:200].tolist()

@@ -27,6 +27,7 @@ from fodiff_ros.executors import make_executor
 from fodiff_ros.lockstep_node import LockstepNode
 from fodiff_ros.qos import graph_topics
 from rclpy.context import Context
+from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.task import Future
 
@@ -105,7 +106,12 @@ class _Session:
         return node
 
     def spin_until(self, done: Callable[[], bool], deadline: float) -> None:
-        """Spin until ``done()`` (checked every OVER_CHECK_PERIOD) or the wall ``deadline``."""
+        """Spin until ``done()`` (checked every OVER_CHECK_PERIOD) or the wall ``deadline``.
+
+        Raises:
+            ExternalShutdownException: the context was shut down meanwhile (rclpy does that on
+                SIGINT, sometimes without raising), so the run was interrupted.
+        """
         over: Future[bool] = Future()
 
         def check() -> None:
@@ -120,6 +126,8 @@ class _Session:
                 )
         finally:
             self.monitor.destroy_timer(timer)
+        if not self.context.ok():
+            raise ExternalShutdownException()
 
     def close(self) -> None:
         if self.recorder is not None:
