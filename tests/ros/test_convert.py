@@ -10,7 +10,6 @@ from fodiff_core.scenario import Scenario
 from fodiff_core.system import CoordinatorStep, CoverageSnapshot
 from fodiff_msgs.msg import CoverageState, FieldState
 from fodiff_ros.convert import (
-    coverage_cell,
     coverage_snapshot,
     coverage_state_msg,
     stamp,
@@ -39,30 +38,35 @@ def test_stamp_writes_integer_nanoseconds_of_the_step() -> None:
     assert message.header.frame_id == "map"
 
 
-def test_coverage_cell_is_the_snapshot_cell_bit_for_bit() -> None:
+def test_an_own_cell_snapshot_holds_the_sent_cell_bit_for_bit() -> None:
     message, sent = _coverage()
     received = coverage_snapshot(message, 0.004)
     for robot_id in range(4):
-        cell = coverage_cell(message, robot_id)
-        assert cell is not None
-        expected = received.cell(robot_id)
+        own = coverage_snapshot(message, 0.004, robot_id)
+        assert [cell.robot_id for cell in own.cells] == [robot_id]
+        assert (own.step, own.t, own.refreshed, own.unit) == (
+            received.step, received.t, received.refreshed, received.unit
+        )
+        cell, expected = own.cell(robot_id), received.cell(robot_id)
         assert cell.centroid == expected.centroid == sent.cell(robot_id).centroid
         assert (cell.mass, cell.mean) == (expected.mass, expected.mean)
         assert np.array_equal(cell.polygon, sent.cell(robot_id).polygon)
         assert not cell.polygon.flags.writeable
 
 
-def test_coverage_cell_of_a_robot_the_coordinator_dropped_is_none() -> None:
+def test_the_own_cell_of_a_robot_the_coordinator_dropped_is_absent() -> None:
     message, _ = _coverage()
     message.cells = message.cells[:2]
-    assert coverage_cell(message, 3) is None
+    with pytest.raises(KeyError, match="robot 3"):
+        coverage_snapshot(message, 0.004, 3).cell(3)
 
 
-def test_coverage_cell_rejects_a_bad_unit_and_a_bad_own_cell() -> None:
+def test_an_own_cell_snapshot_checks_the_unit_and_its_cell_only() -> None:
     message, _ = _coverage()
     message.cells[1].centroid.x = math.nan
+    assert coverage_snapshot(message, 0.004, 0).cell(0).robot_id == 0  # another robot's cell
     with pytest.raises(MessageError, match=r"centroid\.x = nan is not finite"):
-        coverage_cell(message, 1)
+        coverage_snapshot(message, 0.004, 1)
     message.unit = "furlongs"
     with pytest.raises(MessageError, match="unit 'furlongs' is not one of"):
-        coverage_cell(message, 0)
+        coverage_snapshot(message, 0.004, 0)

@@ -13,9 +13,10 @@ from fodiff_testing.runs import assert_identical, headless, short
 pytestmark = pytest.mark.ros
 
 
+@pytest.mark.parametrize("intra_process", [True, False], ids=["local bus", "dds"])
 @pytest.mark.parametrize("name", ["static", "moving"])
-def test_graph_in_one_process_equals_headless_driver(name: str) -> None:
-    outcome = run_in_process(short(name), wall_timeout=120.0)
+def test_graph_in_one_process_equals_headless_driver(name: str, intra_process: bool) -> None:
+    outcome = run_in_process(short(name), wall_timeout=120.0, intra_process=intra_process)
     assert outcome.complete, outcome.failures
     assert outcome.failures == []
     assert_identical(outcome.result, headless(name))
@@ -31,6 +32,7 @@ def test_control_moves_robots_and_sprays_in_the_graph() -> None:
 
 
 def test_bag_replays_into_the_same_time_series(tmp_path: Path) -> None:
+    # On the local bus (the default) the nodes still publish every message on DDS.
     bag = tmp_path / "static_bag"
     outcome = run_in_process(short("static"), bag=bag, wall_timeout=120.0)
     assert outcome.complete, outcome.failures

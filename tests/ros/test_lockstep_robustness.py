@@ -54,7 +54,10 @@ def test_hostile_messages_are_rejected_counted_and_change_nothing(tmp_path: Path
         return peers
 
     bag = tmp_path / "bag"
-    outcome = run_in_process(short("static"), bag=bag, extra_nodes=hostile, wall_timeout=120.0)
+    # Over DDS, as between processes: on the local bus the nodes hear only each other.
+    outcome = run_in_process(
+        short("static"), bag=bag, extra_nodes=hostile, wall_timeout=120.0, intra_process=False
+    )
     assert outcome.complete, outcome.failures
     assert outcome.failures == []
     assert peers[0].sent > 20

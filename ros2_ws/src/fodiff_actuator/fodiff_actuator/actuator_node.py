@@ -13,11 +13,11 @@ from typing import Any
 
 from fodiff_core.errors import ParameterError
 from fodiff_core.scenario import ParamSpec, Scenario
-from fodiff_core.system import ActuatorStep
+from fodiff_core.system import ActuatorSnapshot, ActuatorStep, CoverageSnapshot
 from fodiff_msgs.msg import ActuatorState, CoverageState, SprayCommand
 from fodiff_ros.convert import (
     actuator_state_msg,
-    coverage_cell,
+    coverage_snapshot,
     spray_command_msg,
     step_nanoseconds,
 )
@@ -29,7 +29,6 @@ from fodiff_ros.lockstep_node import (
     STARTUP_TIMEOUT_SPEC,
     TIMEOUT_SPEC,
     LockstepNode,
-    with_sim_time,
 )
 from fodiff_ros.parameters import declare, declare_scenario, reject_unknown
 from fodiff_ros.qos import LOCKSTEP
@@ -90,7 +89,6 @@ class ActuatorNode(LockstepNode):
     """One robot: consumes coverage/state, publishes its state and spray command."""
 
     def __init__(self, **kwargs: Any) -> None:
-        kwargs["parameter_overrides"] = with_sim_time(kwargs.get("parameter_overrides"))
         # The node name carries the robot id; read it before the node exists.
         robot_id = _robot_id_override(kwargs)
         super().__init__(f"actuator_{robot_id}" if robot_id is not None else "actuator", **kwargs)
@@ -112,7 +110,15 @@ class ActuatorNode(LockstepNode):
         self.spray_publisher = self.create_publisher(
             SprayCommand, f"actuator_{self.robot_id}/spray", LOCKSTEP
         )
-        self.create_subscription(CoverageState, "coverage/state", self._on_coverage, LOCKSTEP)
+        self.listen(
+            CoverageState,
+            "coverage/state",
+            LOCKSTEP,
+            self._on_coverage,
+            coverage_snapshot,
+            self.scenario.field.dt,
+            self.robot_id,
+        )
         self.announced = False
         self.started = False
         self.steady_timer(0.02, self._tick)
@@ -122,33 +128,32 @@ class ActuatorNode(LockstepNode):
     def _announce(self) -> None:
         self.announced = True
         self.progressed()
-        self.state_publisher.publish(actuator_state_msg(self.core.state(), self.dt_ns))
+        self._send_state(self.core.state())
 
-    def _on_coverage(self, message: CoverageState) -> None:
+    def _send_state(self, snapshot: ActuatorSnapshot) -> None:
+        self.send(self.state_publisher, actuator_state_msg(snapshot, self.dt_ns), snapshot)
+
+    def _on_coverage(self, coverage: CoverageSnapshot) -> None:
         if not self.announced or self.finished:
             return
-        try:
-            cell = coverage_cell(message, self.robot_id)
-        except MessageError as err:
-            self.reject("coverage/state", err)
-            return
         step = self.core.step
-        if message.step != step:
-            if message.step > step:
-                self.reject("coverage/state", MessageError(f"step {message.step} while at {step}"))
+        if coverage.step != step:
+            if coverage.step > step:
+                self.reject("coverage/state", MessageError(f"step {coverage.step} while at {step}"))
             return
         self.started = True
-        if cell is None:
+        try:
+            cell = coverage.cell(self.robot_id)
+        except KeyError:
             self.finish(EXIT_FAILED, f"the coordinator declared robot {self.robot_id} lost")
             return
         command = self.core.control(step, cell.centroid, cell.mass, cell.mean)
-        self.spray_publisher.publish(spray_command_msg(command, self.dt_ns))
-        self.report(command)
+        self.send(self.spray_publisher, spray_command_msg(command, self.dt_ns), command)
         self.progressed()
         if step >= self.last_step:
             self.finish(reason=f"run complete at step {step}")
             return
-        self.state_publisher.publish(actuator_state_msg(self.core.advance(), self.dt_ns))
+        self._send_state(self.core.advance())
 
     def _tick(self) -> None:
         if self.finished:

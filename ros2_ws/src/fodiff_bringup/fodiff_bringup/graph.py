@@ -17,6 +17,7 @@ from fodiff_coordinator.coordinator_node import CoordinatorNode
 from fodiff_core.scenario import ParamSpec, Scenario
 from fodiff_field import field_node
 from fodiff_field.field_node import FieldNode
+from fodiff_ros.local_bus import LocalBus
 from fodiff_ros.lockstep_node import LockstepNode
 from rclpy.context import Context
 from rclpy.parameter import Parameter
@@ -36,6 +37,7 @@ def build_nodes(
     *,
     node_options: Mapping[str, Any] | None = None,
     robots: Sequence[int] | None = None,
+    bus: LocalBus | None = None,
 ) -> list[LockstepNode]:
     """The field, the coordinator and one actuator per robot of ``scenario``.
 
@@ -45,19 +47,23 @@ def build_nodes(
         node_options: Extra node parameters given to every node (e.g. ``lockstep.timeout``);
             only the ones a node declares are used by it.
         robots: The robot ids to create actuators for (default: all of them).
+        bus: The local bus the nodes exchange snapshots on (None: over DDS only).
     """
     shared = overrides(scenario.to_parameters())
     extra = dict(node_options or {})
     field = FieldNode(
+        bus=bus,
         context=context,
         parameter_overrides=shared + overrides(_only(extra, field_node.OPTIONS)),
     )
     coordinator = CoordinatorNode(
+        bus=bus,
         context=context,
         parameter_overrides=shared + overrides(_only(extra, coordinator_node.OPTIONS)),
     )
     actuators = [
         ActuatorNode(
+            bus=bus,
             context=context,
             parameter_overrides=shared
             + overrides(_only(extra, actuator_node.OPTIONS))

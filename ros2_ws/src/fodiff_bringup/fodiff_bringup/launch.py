@@ -14,6 +14,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections import Counter
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -24,6 +25,7 @@ from fodiff_core.driver import RunResult
 from fodiff_core.scenario import Scenario, scenario_yaml
 from fodiff_core.system import FieldSnapshot
 from fodiff_ros.executors import make_executor
+from fodiff_ros.local_bus import LocalBus
 from fodiff_ros.lockstep_node import LockstepNode
 from fodiff_ros.qos import graph_topics
 from rclpy.context import Context
@@ -68,20 +70,25 @@ def repo_root() -> Path:
 
 
 class _Session:
-    """One rclpy context with the monitor and, optionally, the recorder in it."""
+    """One rclpy context with the monitor, optionally the recorder and a local bus, in it."""
 
     def __init__(
-        self, scenario: Scenario, bag: Path | None, progress: Progress | None, *, subscribe: bool
+        self,
+        scenario: Scenario,
+        bag: Path | None,
+        progress: Progress | None,
+        *,
+        intra_process: bool,
     ) -> None:
-        """Create the context, the monitor (listening if ``subscribe``) and the recorder."""
+        """Create the context, the bus (if ``intra_process``), the monitor and the recorder."""
         self.context = Context()
         rclpy.init(context=self.context)
         self.executor = make_executor(self.context)
         self.nodes: list[Node] = []
+        self.bus = self.add(LocalBus(self.context)) if intra_process else None
         self.monitor = self.add(
-            MonitorNode(scenario, progress, subscribe=subscribe, context=self.context)
+            MonitorNode(scenario, progress, bus=self.bus, context=self.context)
         )
-        self.subscribing = subscribe
         self.recorder = (
             self.add(
                 RecorderNode(
@@ -98,7 +105,7 @@ class _Session:
     @property
     def listeners(self) -> int:
         """Subscribers of field/state this session adds (the field waits for them)."""
-        return int(self.subscribing) + int(self.recorder is not None)
+        return 1 + int(self.recorder is not None)
 
     def add(self, node: Any) -> Any:
         self.nodes.append(node)
@@ -111,11 +118,15 @@ class _Session:
         Raises:
             ExternalShutdownException: the context was shut down meanwhile (rclpy does that on
                 SIGINT, sometimes without raising), so the run was interrupted.
+            Exception: what a subscriber of the local bus raised.
         """
         over: Future[bool] = Future()
 
+        def failed() -> bool:
+            return self.bus is not None and self.bus.failure is not None
+
         def check() -> None:
-            if not over.done() and done():
+            if not over.done() and (done() or failed()):
                 over.set_result(True)
 
         timer = self.monitor.steady_timer(OVER_CHECK_PERIOD, check)
@@ -126,8 +137,26 @@ class _Session:
                 )
         finally:
             self.monitor.destroy_timer(timer)
+        if self.bus is not None and self.bus.failure is not None:
+            raise self.bus.failure
         if not self.context.ok():
             raise ExternalShutdownException()
+
+    def drain_recorder(self, graph: Sequence[LockstepNode]) -> None:
+        """Spin until the recorder holds every lockstep message ``graph`` sent (bounded).
+
+        On the bus the nodes run ahead of the recorder's DDS deliveries. Those are taken in
+        publishing order, so once the last lockstep messages are in, every earlier message
+        of any topic is too.
+        """
+        if self.recorder is None:
+            return
+        sent: Counter[str] = sum((node.sent for node in graph), Counter())
+        recorder = self.recorder
+        self.spin_until(
+            lambda: all(recorder.recorded(topic) >= count for topic, count in sent.items()),
+            time.monotonic() + MONITOR_GRACE,
+        )
 
     def close(self) -> None:
         if self.recorder is not None:
@@ -148,11 +177,13 @@ def run_in_process(
     robots: Sequence[int] | None = None,
     extra_nodes: Callable[[Context], Sequence[Node]] | None = None,
     on_built: Callable[[list[LockstepNode]], None] | None = None,
+    intra_process: bool = True,
 ) -> Outcome:
     """All nodes, the monitor and the recorder in one process and one executor.
 
-    The monitor takes the snapshots straight from the nodes (they still exchange messages
-    among themselves), so watching costs no message deliveries.
+    Every lockstep message is published on DDS (the recorder and other processes see them
+    all); with ``intra_process`` the nodes and the monitor get each other's snapshots from
+    a :class:`LocalBus` instead of decoding DDS messages, which is several times faster.
 
     Args:
         scenario: What to run.
@@ -163,18 +194,23 @@ def run_in_process(
         robots: Robot ids to start actuators for (default all; the others never appear).
         extra_nodes: Builds more nodes to spin in the same executor (e.g. a test's peers).
         on_built: Called with the graph's nodes (field, coordinator, actuators) once built.
+        intra_process: Deliver between the nodes of this process on a local bus (else
+            over DDS, as between processes; messages from other nodes then reach them too).
     """
     started = time.monotonic()
-    session = _Session(scenario, bag, progress, subscribe=False)
+    session = _Session(scenario, bag, progress, intra_process=intra_process)
     try:
         options = {**(node_options or {}), "lockstep.listeners": session.listeners}
         graph = [
             session.add(node)
             for node in build_nodes(
-                scenario, session.context, node_options=options, robots=robots
+                scenario,
+                session.context,
+                node_options=options,
+                robots=robots,
+                bus=session.bus,
             )
         ]
-        session.monitor.watch(graph)
         for node in extra_nodes(session.context) if extra_nodes else ():
             session.add(node)
         if on_built is not None:
@@ -186,6 +222,7 @@ def run_in_process(
             return failed or done
 
         session.spin_until(over, started + wall_timeout)
+        session.drain_recorder(graph)
         failures = [
             f"{node.get_name()} exited with code {node.exit_code}"
             for node in graph
@@ -259,7 +296,7 @@ def run_processes(
     with tempfile.TemporaryDirectory(prefix="fodiff-") as scratch:
         parameter_file = Path(scratch) / "scenario.yaml"
         parameter_file.write_text(scenario_yaml(scenario), encoding="utf-8")
-        session = _Session(scenario, bag, progress, subscribe=True)
+        session = _Session(scenario, bag, progress, intra_process=False)
         commands = node_commands(
             parameter_file,
             range(scenario.robots.count),

@@ -7,8 +7,7 @@ object the headless driver returns (and can be compared with it number for numbe
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
-from functools import partial
+from collections.abc import Callable
 from typing import Any
 
 from fodiff_core.driver import RunResult, SeriesRecorder
@@ -87,73 +86,49 @@ class StepAssembler:
 
 
 class MonitorNode(LockstepNode):
-    """Assembles a run's time series from the lockstep topics, or from taps on its nodes.
+    """Assembles a run's time series from the lockstep topics.
 
-    With ``subscribe`` it listens like any node (other processes); not to the robots'
-    states, since the spray commands carry the same positions and every subscriber costs each
-    publish a delivery. Without, :meth:`watch` taps nodes in this process: they hand over the
-    very snapshots they publish, and no message is decoded twice.
+    It listens like any node, on the bus of its process if it has one (then it gets the very
+    snapshots the nodes publish), else over DDS; not to the robots' states, since the spray
+    commands carry the same positions and every subscriber costs each publish a delivery.
     """
 
-    def __init__(
-        self,
-        scenario: Scenario,
-        progress: Progress | None = None,
-        *,
-        subscribe: bool = True,
-        **kwargs: Any,
-    ) -> None:
+    def __init__(self, scenario: Scenario, progress: Progress | None = None, **kwargs: Any) -> None:
         super().__init__("fodiff_monitor", **kwargs)
         self.scenario = scenario
         self.steps = StepAssembler(scenario)
         self.progress = progress
-        if subscribe:
-            self._subscribe()
+        qos = with_depth(LOCKSTEP, MONITOR_DEPTH)
+        settings = scenario.field
+        self.listen(
+            FieldState,
+            "field/state",
+            qos,
+            self._on_field,
+            field_snapshot,
+            settings.nx,
+            settings.ny,
+            settings.dt,
+        )
+        self.listen(
+            CoverageState,
+            "coverage/state",
+            qos,
+            self.steps.add_coverage,
+            coverage_snapshot,
+            settings.dt,
+        )
+        for robot_id in range(scenario.robots.count):
+            self.listen(
+                SprayCommand,
+                f"actuator_{robot_id}/spray",
+                qos,
+                self.steps.add_command,
+                spray_command_data,
+                robot_id,
+            )
 
-    def watch(self, nodes: Sequence[LockstepNode]) -> None:
-        """Take the snapshots ``nodes`` publish straight from them (same process)."""
-        for node in nodes:
-            node.observers.append(self._observe)
-
-    def _observe(self, snapshot: Any) -> None:
-        if isinstance(snapshot, FieldSnapshot):
-            self._add_field(snapshot)
-        elif isinstance(snapshot, CoverageSnapshot):
-            self.steps.add_coverage(snapshot)
-        elif isinstance(snapshot, SprayCommandData):
-            self.steps.add_command(snapshot)
-
-    def _add_field(self, snapshot: FieldSnapshot) -> None:
+    def _on_field(self, snapshot: FieldSnapshot) -> None:
         self.steps.add_field(snapshot)
         if self.progress is not None:
             self.progress(snapshot)
-
-    def _subscribe(self) -> None:
-        qos = with_depth(LOCKSTEP, MONITOR_DEPTH)
-        self.create_subscription(FieldState, "field/state", self._on_field, qos)
-        self.create_subscription(CoverageState, "coverage/state", self._on_coverage, qos)
-        for robot_id in range(self.scenario.robots.count):
-            self.create_subscription(
-                SprayCommand,
-                f"actuator_{robot_id}/spray",
-                partial(self._on_command, robot_id),
-                qos,
-            )
-
-    def _on_field(self, message: FieldState) -> None:
-        settings = self.scenario.field
-        snapshot = self.accept(
-            "field/state", field_snapshot, message, settings.nx, settings.ny, settings.dt
-        )
-        if snapshot is not None:
-            self._add_field(snapshot)
-
-    def _on_coverage(self, message: CoverageState) -> None:
-        snapshot = self.accept("coverage/state", coverage_snapshot, message, self.scenario.field.dt)
-        if snapshot is not None:
-            self.steps.add_coverage(snapshot)
-
-    def _on_command(self, robot_id: int, message: SprayCommand) -> None:
-        data = self.accept(f"actuator_{robot_id}/spray", spray_command_data, message, robot_id)
-        if data is not None:
-            self.steps.add_command(data)

@@ -118,6 +118,13 @@ class RecorderNode(Node):
             return  # closed: the run is over
         self.writer.write(self.connections[topic], self.sim_time_ns, data)
 
+    def recorded(self, topic: str) -> int:
+        """Messages written so far on ``topic`` (a fully qualified name)."""
+        connection = self.connections.get(topic)
+        if connection is None or self.writer is None:
+            return 0
+        return self.writer.counts[connection.id]
+
     def close(self) -> None:
         """Finish the bag (metadata.yaml); the bag is whole after this."""
         if self.writer is not None:

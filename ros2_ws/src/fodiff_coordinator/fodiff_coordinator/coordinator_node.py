@@ -9,7 +9,6 @@ declared lost. The numerics are fodiff_core's CoordinatorStep; this node only tr
 
 from __future__ import annotations
 
-from functools import partial
 from typing import Any
 
 from fodiff_core.system import ActuatorSnapshot, CoordinatorStep, FieldSnapshot
@@ -27,7 +26,6 @@ from fodiff_ros.lockstep_node import (
     STATE_WAIT,
     TIMEOUT_SPEC,
     LockstepNode,
-    with_sim_time,
 )
 from fodiff_ros.parameters import declare, declare_scenario, reject_unknown
 from fodiff_ros.qos import LATEST, LOCKSTEP
@@ -44,7 +42,6 @@ class CoordinatorNode(LockstepNode):
     """Turns FieldState(k) and the robots' ActuatorState(k) into CoverageState(k)."""
 
     def __init__(self, **kwargs: Any) -> None:
-        kwargs["parameter_overrides"] = with_sim_time(kwargs.get("parameter_overrides"))
         super().__init__("coordinator", **kwargs)
         self.scenario = declare_scenario(self)
         options = declare(self, OPTIONS)
@@ -61,33 +58,40 @@ class CoordinatorNode(LockstepNode):
 
         self.coverage_publisher = self.create_publisher(CoverageState, "coverage/state", LOCKSTEP)
         self.marker_publisher = self.create_publisher(MarkerArray, "coverage/markers", LATEST)
-        self.create_subscription(FieldState, "field/state", self._on_field, LOCKSTEP)
+        settings = self.scenario.field
+        self.listen(
+            FieldState,
+            "field/state",
+            LOCKSTEP,
+            self._on_field,
+            field_snapshot,
+            settings.nx,
+            settings.ny,
+            settings.dt,
+        )
         for robot_id in sorted(self.live):
-            self.create_subscription(
+            self.listen(
                 ActuatorState,
                 f"actuator_{robot_id}/state",
-                partial(self._on_actuator, robot_id),
                 LOCKSTEP,
+                self._on_actuator,
+                actuator_snapshot,
+                robot_id,
             )
         self.steady_timer(0.02, self._tick)
 
-    def _on_field(self, message: FieldState) -> None:
-        settings = self.scenario.field
-        snapshot = self.accept(
-            "field/state", field_snapshot, message, settings.nx, settings.ny, settings.dt
-        )
-        if snapshot is None or snapshot.step < self.core.step or snapshot.step in self.fields:
+    def _on_field(self, snapshot: FieldSnapshot) -> None:
+        if snapshot.step < self.core.step or snapshot.step in self.fields:
             return  # already handled (a repeat delivered late)
         self.fields[snapshot.step] = snapshot
         self.started = True
         self.progressed()
         self._compute_ready()
 
-    def _on_actuator(self, robot_id: int, message: ActuatorState) -> None:
-        snapshot = self.accept(f"actuator_{robot_id}/state", actuator_snapshot, message, robot_id)
-        if snapshot is None or robot_id not in self.live or snapshot.step < self.core.step:
+    def _on_actuator(self, snapshot: ActuatorSnapshot) -> None:
+        if snapshot.robot_id not in self.live or snapshot.step < self.core.step:
             return
-        self.positions.setdefault(snapshot.step, {}).setdefault(robot_id, snapshot)
+        self.positions.setdefault(snapshot.step, {}).setdefault(snapshot.robot_id, snapshot)
         self._compute_ready()
 
     def _compute_ready(self) -> None:
@@ -104,8 +108,7 @@ class CoordinatorNode(LockstepNode):
     ) -> None:
         live_positions = {i: positions[i].position for i in sorted(self.live)}
         snapshot = self.core.update(step, field.sensors, live_positions)
-        self.coverage_publisher.publish(coverage_state_msg(snapshot, self.dt_ns))
-        self.report(snapshot)
+        self.send(self.coverage_publisher, coverage_state_msg(snapshot, self.dt_ns), snapshot)
         if snapshot.refreshed or step % self.scenario.cvt_steps == 0:
             self.marker_publisher.publish(coverage_markers(snapshot, live_positions, self.dt_ns))
         del self.fields[step]

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import time
 from enum import Enum, auto
-from functools import partial
 from typing import Any
 
 from fodiff_core.scenario import ParamSpec
@@ -99,11 +98,13 @@ class FieldNode(LockstepNode):
         self.state_publisher = self.create_publisher(FieldState, "field/state", LOCKSTEP)
         self.image_publisher = self.create_publisher(Image, "field/image", LATEST)
         for robot_id in sorted(self.live):
-            self.create_subscription(
+            self.listen(
                 SprayCommand,
                 f"actuator_{robot_id}/spray",
-                partial(self._on_spray, robot_id),
                 LOCKSTEP,
+                self._on_spray,
+                spray_command_data,
+                robot_id,
             )
         self.phase = Phase.DISCOVERING
         self._wall_start = 0.0
@@ -113,10 +114,7 @@ class FieldNode(LockstepNode):
     # --- protocol ---------------------------------------------------------------------------
 
     def _coordinator_discovered(self) -> bool:
-        return any(
-            info.node_name == "coordinator"
-            for info in self.get_subscriptions_info_by_topic("field/state")
-        )
+        return "coordinator" in self.subscriber_names("field/state")
 
     def _undiscovered_robots(self) -> list[int]:
         return [i for i in sorted(self.live) if self.count_publishers(f"actuator_{i}/spray") < 1]
@@ -124,7 +122,7 @@ class FieldNode(LockstepNode):
     def _discovered(self) -> bool:
         if not self._coordinator_discovered():
             return False
-        if self.count_subscribers("field/state") < 1 + self.listeners:
+        if len(self.subscriber_names("field/state")) < 1 + self.listeners:
             return False
         return not self._undiscovered_robots()
 
@@ -156,21 +154,22 @@ class FieldNode(LockstepNode):
     def _publish_state(self) -> None:
         snapshot = self.core.state()
         self.clock_publisher.publish(clock_msg(snapshot.step, self.dt_ns))
-        self.state_publisher.publish(field_state_msg(snapshot, self.dt_ns))
-        self.report(snapshot)
+        self.send(self.state_publisher, field_state_msg(snapshot, self.dt_ns), snapshot)
         if self.image_every and snapshot.step % self.image_every == 0:
             self.image_publisher.publish(field_image(snapshot, self.dt_ns))
         self.phase = Phase.WAITING
         self.progressed()
         self._advance_if_complete()
 
-    def _on_spray(self, robot_id: int, message: SprayCommand) -> None:
-        topic = f"actuator_{robot_id}/spray"
-        command = self.accept(topic, spray_command_data, message, robot_id)
-        if command is None or robot_id not in self.live or command.step < self.core.step:
+    def _on_spray(self, command: SprayCommandData) -> None:
+        robot_id = command.robot_id
+        if robot_id not in self.live or command.step < self.core.step:
             return  # a lost robot, or a repeat delivered late: not part of this step
         if command.step > self.core.step or robot_id in self.sprays:
-            self.reject(topic, MessageError(f"unexpected command for step {command.step}"))
+            self.reject(
+                f"actuator_{robot_id}/spray",
+                MessageError(f"unexpected command for step {command.step}"),
+            )
             return
         self.sprays[robot_id] = command
         self._advance_if_complete()

@@ -244,32 +244,25 @@ def _cell_report(cell: RobotCell) -> CellReport:
     )
 
 
-def coverage_snapshot(message: CoverageState, dt: float) -> CoverageSnapshot:
-    """Coverage snapshot of a CoverageState.
+def coverage_snapshot(
+    message: CoverageState, dt: float, robot_id: int | None = None
+) -> CoverageSnapshot:
+    """Coverage snapshot of a CoverageState; with ``robot_id``, of that robot's cell only.
+
+    An actuator uses its own cell only, so only that cell's values are converted (and
+    checked); its snapshot holds no cell if the robot is not in the message.
 
     Raises:
         MessageError: an unknown unit, repeated or unsorted robot ids, centroids outside the
             square, non-finite values.
     """
+    cells = _checked_cells(message)
+    if robot_id is not None:
+        cells = [cell for cell in cells if cell.robot_id == robot_id]
     return CoverageSnapshot(
         step=message.step,
         t=message.step * dt,
         refreshed=message.centroids_refreshed,
         unit=message.unit,
-        cells=tuple(_cell_report(cell) for cell in _checked_cells(message)),
+        cells=tuple(_cell_report(cell) for cell in cells),
     )
-
-
-def coverage_cell(message: CoverageState, robot_id: int) -> CellReport | None:
-    """The report of robot ``robot_id``'s cell in a CoverageState; None if it is not there.
-
-    An actuator uses its own cell only, so only this cell's values are converted (and checked).
-
-    Raises:
-        MessageError: an unknown unit, repeated or unsorted robot ids, or a centroid outside
-            the square or non-finite values in this robot's cell.
-    """
-    for cell in _checked_cells(message):
-        if cell.robot_id == robot_id:
-            return _cell_report(cell)
-    return None

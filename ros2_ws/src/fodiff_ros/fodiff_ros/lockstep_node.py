@@ -1,4 +1,4 @@
-"""What the three lockstep nodes share: wall-clock watchdog, rejection counting, finishing.
+"""What the lockstep nodes share: sending and listening, watchdog, rejection counting, finishing.
 
 Timeouts are measured on the steady (wall) clock, never on simulated time: a wait is bounded
 in seconds of real time whatever the simulation does.
@@ -8,14 +8,16 @@ from __future__ import annotations
 
 import time
 from collections import Counter
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from typing import Any, TypeVar
 
 from fodiff_core.scenario import ParamSpec
 from fodiff_ros.errors import MessageError
+from fodiff_ros.local_bus import LocalBus
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.parameter import Parameter
+from rclpy.publisher import Publisher
+from rclpy.qos import QoSProfile
 from rclpy.timer import Timer
 
 T = TypeVar("T")
@@ -58,21 +60,21 @@ EXIT_FAILED = 1
 EXIT_BAD_PARAMETER = 2
 
 
-def with_sim_time(overrides: Sequence[Parameter] | None) -> list[Parameter]:
-    """Parameter overrides that put a node on simulated time (/clock), plus ``overrides``."""
-    return [Parameter("use_sim_time", value=True), *(overrides or ())]
-
-
 class LockstepNode(Node):
-    """A node of the lockstep protocol: it finishes with an exit code and counts bad input."""
+    """A node of the lockstep protocol: it finishes with an exit code and counts bad input.
 
-    def __init__(self, name: str, **kwargs: Any) -> None:
+    It exchanges core snapshots: :meth:`send` publishes a message and posts its snapshot on
+    the process's :class:`LocalBus` (if there is one), :meth:`listen` hands the snapshots of
+    a topic to a handler, from the bus or converted from DDS messages.
+    """
+
+    def __init__(self, name: str, *, bus: LocalBus | None = None, **kwargs: Any) -> None:
         super().__init__(name, **kwargs)
+        self.bus = bus
         self.finished = False
         self.exit_code = EXIT_OK
         self.rejected: Counter[str] = Counter()
-        # Called with every snapshot the node publishes (an in-process monitor's tap).
-        self.observers: list[Callable[[Any], None]] = []
+        self.sent: Counter[str] = Counter()  # messages published by send, by topic
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._last_progress = time.monotonic()
 
@@ -88,10 +90,44 @@ class LockstepNode(Node):
         """Wall seconds since the protocol last moved on."""
         return time.monotonic() - self._last_progress
 
-    def report(self, snapshot: Any) -> None:
-        """Hand a snapshot this node just published to its observers."""
-        for observer in self.observers:
-            observer(snapshot)
+    def send(self, publisher: Publisher, message: Any, snapshot: Any) -> None:
+        """Publish ``message`` and post ``snapshot``, the value it was made from, on the bus."""
+        publisher.publish(message)
+        self.sent[publisher.topic_name] += 1
+        if self.bus is not None:
+            self.bus.post(publisher.topic_name, snapshot)
+
+    def listen(
+        self,
+        message_type: type,
+        topic: str,
+        qos: QoSProfile,
+        handler: Callable[[T], None],
+        convert: Callable[..., T],
+        *args: Any,
+    ) -> None:
+        """Call ``handler`` with the snapshot of every message on ``topic``.
+
+        With a bus, the snapshots are the publishers' own; else each DDS message becomes
+        ``convert(message, *args)``, and one that does not convert is rejected and counted.
+        """
+        if self.bus is not None:
+            self.bus.subscribe(self.resolve_topic_name(topic), self.get_name(), handler)
+            return
+
+        def on_message(message: Any) -> None:
+            snapshot = self.accept(topic, convert, message, *args)
+            if snapshot is not None:
+                handler(snapshot)
+
+        self.create_subscription(message_type, topic, on_message, qos)
+
+    def subscriber_names(self, topic: str) -> list[str]:
+        """Names of the nodes subscribed to ``topic``, over DDS or on the bus."""
+        names = [info.node_name for info in self.get_subscriptions_info_by_topic(topic)]
+        if self.bus is not None:
+            names += self.bus.subscribers(self.resolve_topic_name(topic))
+        return names
 
     def accept(self, topic: str, convert: Callable[..., T], *args: Any) -> T | None:
         """``convert(*args)`` of a message from ``topic``; None once rejected and counted."""

@@ -1,0 +1,85 @@
+"""Intra-process delivery: nodes of one process hand each other snapshots, not messages.
+
+rclpy has no intra-process communication (rclcpp has): a message between two nodes of one
+process is serialised, taken and rebuilt as Python objects like one between processes, and
+in the lockstep graph that costs more than the numerics. With a bus, a node still publishes
+every message on DDS (bags, ``ros2 topic echo`` and other processes see the same topics), and
+also posts the core snapshot it converted the message from; nodes of the same process
+subscribe to the bus instead of DDS, so they get that very object. The numbers cannot
+differ from the DDS path: the conversions keep every float64 bit (tests prove both).
+
+Deliveries are queued and run as executor tasks, a batch at a time, so a handler that
+publishes never nests inside another and timers and signals still get their turn between
+batches. An exception in a handler stops the bus and is kept in :attr:`LocalBus.failure`
+for the spinning code to raise (rclpy's EventsExecutor crashes on a task that raises).
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict, deque
+from collections.abc import Callable
+from typing import Any
+
+from rclpy.context import Context
+from rclpy.node import Node
+
+Handler = Callable[[Any], None]
+
+# Deliveries run per executor turn before the others (timers, DDS, signals) get theirs:
+# about ten lockstep steps.
+BATCH = 200
+
+
+class LocalBus(Node):
+    """Topic -> local subscribers; delivers posted snapshots in posting order."""
+
+    def __init__(self, context: Context | None = None) -> None:
+        super().__init__("fodiff_local_bus", context=context)
+        self._handlers: dict[str, list[Handler]] = defaultdict(list)
+        self._subscribers: dict[str, list[str]] = defaultdict(list)
+        self._queue: deque[tuple[list[Handler], Any]] = deque()
+        self._scheduled = False
+        self.failure: Exception | None = None
+
+    def subscribe(self, topic: str, node_name: str, handler: Handler) -> None:
+        """Call ``handler(snapshot)`` for every snapshot posted on ``topic`` (a resolved name)."""
+        self._handlers[topic].append(handler)
+        self._subscribers[topic].append(node_name)
+
+    def subscribers(self, topic: str) -> list[str]:
+        """Names of the nodes subscribed to ``topic`` on this bus."""
+        return list(self._subscribers.get(topic, ()))
+
+    def post(self, topic: str, snapshot: Any) -> None:
+        """Queue ``snapshot`` for every subscriber of ``topic``."""
+        handlers = self._handlers.get(topic)
+        if not handlers or self.failure is not None:
+            return
+        self._queue.append((handlers, snapshot))
+        self._schedule()
+
+    def _schedule(self) -> None:
+        if self._scheduled:
+            return
+        executor = self.executor
+        if executor is None:
+            raise RuntimeError("the local bus must be added to the executor that spins its nodes")
+        self._scheduled = True
+        executor.create_task(self._deliver)
+
+    def _deliver(self) -> None:
+        self._scheduled = True  # posts from the handlers only queue
+        try:
+            for _ in range(BATCH):
+                if not self._queue:
+                    break
+                handlers, snapshot = self._queue.popleft()
+                for handler in handlers:
+                    handler(snapshot)
+        except Exception as err:  # kept for the spinning code to raise
+            self.failure = err
+            self._queue.clear()
+            self.get_logger().error(f"a local subscriber failed: {err!r}")
+        self._scheduled = False
+        if self._queue:
+            self._schedule()

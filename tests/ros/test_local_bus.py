@@ -1,0 +1,125 @@
+"""The local bus: posting order, no nesting, turns for timers, failures kept, DDS untouched."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from typing import Any
+
+import pytest
+from fodiff_msgs.msg import SprayCommand
+from fodiff_ros.executors import make_executor
+from fodiff_ros.local_bus import BATCH, LocalBus
+from fodiff_ros.lockstep_node import LockstepNode
+from fodiff_ros.qos import LOCKSTEP
+from fodiff_testing.waiting import spin_until
+
+pytestmark = pytest.mark.ros
+
+
+@pytest.fixture
+def spun(rclpy_context: Any) -> Iterator[tuple[Any, LocalBus]]:
+    """An executor with a bus in it."""
+    executor = make_executor(rclpy_context)
+    bus = LocalBus(rclpy_context)
+    executor.add_node(bus)
+    try:
+        yield executor, bus
+    finally:
+        executor.shutdown()
+        bus.destroy_node()
+
+
+def test_snapshots_arrive_in_posting_order_and_a_handler_never_nests(
+    spun: tuple[Any, LocalBus],
+) -> None:
+    executor, bus = spun
+    events: list[str] = []
+
+    def first(value: int) -> None:
+        events.append(f"first {value} begins")
+        if value < 3:
+            bus.post("/b", value)  # queued: runs after this handler returns
+        events.append(f"first {value} ends")
+
+    bus.subscribe("/a", "one", first)
+    bus.subscribe("/b", "two", lambda value: events.append(f"second {value}"))
+    for value in (1, 2, 3):
+        bus.post("/a", value)
+    bus.post("/nobody", 0)  # no subscriber: dropped
+    assert events == []  # nothing runs outside the executor
+    assert spin_until(executor, lambda: len(events) == 8, timeout=5.0)
+    assert events == [
+        "first 1 begins", "first 1 ends",
+        "first 2 begins", "first 2 ends",
+        "first 3 begins", "first 3 ends",
+        "second 1", "second 2",
+    ]  # fmt: skip
+    assert bus.subscribers("/a") == ["one"]
+    assert bus.subscribers("/nobody") == []
+
+
+def test_a_chain_of_posts_lets_timers_run_between_batches(spun: tuple[Any, LocalBus]) -> None:
+    executor, bus = spun
+    delivered: list[int] = []
+    ticks_at: list[int] = []
+    total = 20 * BATCH
+
+    def relay(value: int) -> None:  # a lockstep-like chain: each delivery posts the next
+        delivered.append(value)
+        if value < total:
+            bus.post("/chain", value + 1)
+
+    bus.subscribe("/chain", "relay", relay)
+    bus.create_timer(0.0, lambda: ticks_at.append(len(delivered)))
+    bus.post("/chain", 1)
+    assert spin_until(executor, lambda: len(delivered) == total, timeout=30.0)
+    assert delivered == list(range(1, total + 1))
+    # The timer got turns while the chain ran, not only before or after it.
+    assert any(0 < at < total for at in ticks_at)
+
+
+def test_a_failing_handler_stops_the_bus_and_is_kept(spun: tuple[Any, LocalBus]) -> None:
+    executor, bus = spun
+    later: list[int] = []
+
+    def broken(value: int) -> None:
+        raise ValueError(f"cannot take {value}")
+
+    bus.subscribe("/a", "broken", broken)
+    bus.subscribe("/b", "later", later.append)
+    bus.post("/a", 7)
+    bus.post("/b", 8)  # queued behind the failure: dropped with it
+    assert spin_until(executor, lambda: bus.failure is not None, timeout=5.0)
+    assert isinstance(bus.failure, ValueError)
+    assert "cannot take 7" in str(bus.failure)
+    bus.post("/b", 9)  # a stopped bus delivers nothing more
+    spin_until(executor, lambda: False, timeout=0.3)
+    assert later == []
+
+
+def test_a_node_on_the_bus_still_publishes_on_dds_and_listens_on_the_bus(
+    rclpy_context: Any, spun: tuple[Any, LocalBus]
+) -> None:
+    executor, bus = spun
+    talker = LockstepNode("talker", bus=bus, context=rclpy_context)
+    heard: list[Any] = []
+    listener = LockstepNode("listener", bus=bus, context=rclpy_context)
+    listener.listen(SprayCommand, "spray", LOCKSTEP, heard.append, _never_converted)
+    outside: list[SprayCommand] = []
+    plain = LockstepNode("plain", context=rclpy_context)  # no bus: over DDS
+    plain.create_subscription(SprayCommand, "spray", outside.append, LOCKSTEP)
+    for node in (talker, listener, plain):
+        executor.add_node(node)
+    publisher = talker.create_publisher(SprayCommand, "spray", LOCKSTEP)
+    snapshot = object()
+    talker.send(publisher, SprayCommand(robot_id=2, rate=-1.5), snapshot)
+    assert spin_until(executor, lambda: heard and outside, timeout=10.0)
+    assert heard == [snapshot]  # the very object, not a decoded copy
+    assert (outside[0].robot_id, outside[0].rate) == (2, -1.5)
+    assert sorted(talker.subscriber_names("spray")) == ["listener", "plain"]
+    for node in (talker, listener, plain):
+        node.destroy_node()
+
+
+def _never_converted(message: Any) -> Any:
+    raise AssertionError("a bus subscriber converted a DDS message")
