@@ -121,7 +121,7 @@ class ActuatorNode(LockstepNode):
         )
         self.announced = False
         self.started = False
-        self.steady_timer(0.02, self._tick)
+        self.watchdog(self._tick, self.timeout)
         if self.duplicate_check == 0:
             self._announce()
 

@@ -40,8 +40,9 @@ from fodiff_bringup.recorder import RecorderNode
 Progress = Callable[[FieldSnapshot], None]
 
 # Wall seconds between two checks whether a run is over. Checking after every callback
-# instead costs about as much as the callbacks of a step.
-OVER_CHECK_PERIOD = 0.01
+# instead costs about as much as the callbacks of a step, and each timer tick costs rclpy
+# about as much as a step's messages.
+OVER_CHECK_PERIOD = 0.05
 # Wall seconds the processes get to end by themselves after the run, or after a SIGINT.
 STOP_GRACE = 10.0
 # Wall seconds the monitor may still receive messages once every node process has ended.

@@ -78,7 +78,7 @@ class CoordinatorNode(LockstepNode):
                 actuator_snapshot,
                 robot_id,
             )
-        self.steady_timer(0.02, self._tick)
+        self.watchdog(self._tick, self.timeout)
 
     def _on_field(self, snapshot: FieldSnapshot) -> None:
         if snapshot.step < self.core.step or snapshot.step in self.fields:

@@ -62,6 +62,9 @@ IMAGE_SPEC = ParamSpec(
 )
 
 
+# Wall seconds between two looks at the wall clock when pacing (realtime_factor > 0).
+PACING_PERIOD = 0.002
+
 # The field's own parameters, besides the scenario's.
 OPTIONS = (TIMEOUT_SPEC, STARTUP_TIMEOUT_SPEC, REALTIME_SPEC, IMAGE_SPEC, LISTENERS_SPEC)
 
@@ -109,7 +112,10 @@ class FieldNode(LockstepNode):
         self.phase = Phase.DISCOVERING
         self._wall_start = 0.0
         self.paced_steps = 0  # steps held back to follow the wall clock
-        self.steady_timer(0.002 if self.realtime_factor > 0 else 0.02, self._tick)
+        if self.realtime_factor > 0:
+            self.steady_timer(PACING_PERIOD, self._tick)
+        else:
+            self.watchdog(self._tick, self.timeout)
 
     # --- protocol ---------------------------------------------------------------------------
 

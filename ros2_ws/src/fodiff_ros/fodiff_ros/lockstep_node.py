@@ -54,6 +54,11 @@ SPRAY_WAIT = 2
 FIELD_WAIT = 3
 COVERAGE_WAIT = 4
 
+# Longest wall time between two watchdog checks, in seconds. One tick of an rclpy timer costs
+# the EventsExecutor 0.2-0.5 ms of CPU here (measured), as much as the messages of a whole
+# lockstep step: 50 checks a second in each of six nodes cost a fifth of the stepping time.
+WATCHDOG_PERIOD = 0.1
+
 # Exit codes of a node process.
 EXIT_OK = 0
 EXIT_FAILED = 1
@@ -81,6 +86,10 @@ class LockstepNode(Node):
     def steady_timer(self, period: float, callback: Callable[[], None]) -> Timer:
         """A timer on wall time (unaffected by /clock)."""
         return self.create_timer(period, callback, clock=self._steady)
+
+    def watchdog(self, callback: Callable[[], None], timeout: float) -> Timer:
+        """A wall-time timer checking waits of ``timeout`` seconds, often enough to keep it."""
+        return self.steady_timer(min(WATCHDOG_PERIOD, timeout / 4), callback)
 
     def progressed(self) -> None:
         """Note that the protocol moved on (restarts the watchdog)."""
