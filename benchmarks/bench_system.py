@@ -1,6 +1,9 @@
 """Speed of the whole system: the 6 s static scenario headless, in one process, per process.
 
-The three layouts run side by side in one run (the machine is shared and noisy: compare the
+"one process" hands snapshots between the nodes on the local bus (the default); "one process,
+DDS" sends them over DDS as between processes, to show what the bus saves.
+
+The layouts run side by side in one run (the machine is shared and noisy: compare the
 ratios, not the absolute numbers). For the ROS layouts the stepping time runs from the
 monitor's receipt of FieldState(0) to that of FieldState(n), so process start and discovery
 are left out (they are printed apart); the headless driver's time is its whole ``run``.
@@ -20,6 +23,7 @@ import statistics
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 from fodiff_bringup.launch import Outcome, run_in_process, run_processes
 from fodiff_core import driver
@@ -65,11 +69,11 @@ def headless(scenario: Scenario) -> Timing:
     return Timing(seconds, seconds)
 
 
-def on_graph(launcher: Callable[..., Outcome]) -> Callable[[Scenario], Timing]:
+def on_graph(launcher: Callable[..., Outcome], **options: Any) -> Callable[[Scenario], Timing]:
     def timed(scenario: Scenario) -> Timing:
         clock = StepClock(scenario.n_steps)
         start = time.perf_counter()
-        outcome = launcher(scenario, progress=clock, wall_timeout=300.0)
+        outcome = launcher(scenario, progress=clock, wall_timeout=300.0, **options)
         total = time.perf_counter() - start
         if not outcome.complete or outcome.failures:
             raise RuntimeError(f"{launcher.__name__} failed: {outcome.failures}")
@@ -81,6 +85,7 @@ def on_graph(launcher: Callable[..., Outcome]) -> Callable[[Scenario], Timing]:
 LAYOUTS: dict[str, Callable[[Scenario], Timing]] = {
     "headless": headless,
     "one process": on_graph(run_in_process),
+    "one process, DDS": on_graph(run_in_process, intra_process=False),
     "processes": on_graph(run_processes),
 }
 
@@ -106,7 +111,7 @@ def main() -> None:
         f"{arguments.repeat} interleaved runs, ROS_DOMAIN_ID={os.environ['ROS_DOMAIN_ID']}"
     )
     print(
-        f"{'layout':>12}  {'stepping s':>10}  {'steps/s':>8}  {'x real time':>11}  {'total s':>8}"
+        f"{'layout':>16}  {'stepping s':>10}  {'steps/s':>8}  {'x real time':>11}  {'total s':>8}"
     )
     stepping = {}
     for name, timings in runs.items():
@@ -114,14 +119,12 @@ def main() -> None:
         total = statistics.median(timing.total for timing in timings)
         stepping[name] = seconds
         print(
-            f"{name:>12}  {seconds:10.3f}  {scenario.n_steps / seconds:8.0f}  "
+            f"{name:>16}  {seconds:10.3f}  {scenario.n_steps / seconds:8.0f}  "
             f"{duration / seconds:11.2f}  {total:8.2f}"
         )
     base = stepping["headless"]
-    print(
-        f"ratios of stepping time: one process / headless = {stepping['one process'] / base:.2f}, "
-        f"processes / headless = {stepping['processes'] / base:.2f}"
-    )
+    ratios = [f"{name} / headless = {seconds / base:.2f}" for name, seconds in stepping.items()]
+    print("ratios of stepping time: " + ", ".join(ratios[1:]))
     for name, target in (("one process", ONE_PROCESS_TARGET), ("processes", PROCESSES_TARGET)):
         factor = duration / stepping[name]
         verdict = "met" if factor >= target else "NOT met"
