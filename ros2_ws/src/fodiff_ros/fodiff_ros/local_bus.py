@@ -31,7 +31,11 @@ BATCH = 200
 
 
 class LocalBus(Node):
-    """Topic -> local subscribers; delivers posted snapshots in posting order."""
+    """Topic -> local subscribers; delivers posted snapshots in posting order.
+
+    It is a node only so that the executor spinning the others runs its deliveries; it has no
+    publishers or subscriptions of its own.
+    """
 
     def __init__(self, context: Context | None = None) -> None:
         super().__init__("fodiff_local_bus", context=context)
@@ -68,7 +72,7 @@ class LocalBus(Node):
         executor.create_task(self._deliver)
 
     def _deliver(self) -> None:
-        self._scheduled = True  # posts from the handlers only queue
+        # _scheduled stays True meanwhile, so the handlers' posts only queue.
         try:
             for _ in range(BATCH):
                 if not self._queue:
