@@ -23,7 +23,7 @@ from rclpy.context import Context
 from rclpy.parameter import Parameter
 
 
-def overrides(values: Mapping[str, Any]) -> list[Parameter]:
+def overrides(values: Mapping[str, Any]) -> list[Parameter[Any]]:
     """ROS parameters of a flat name -> value mapping (tuples become lists)."""
     return [
         Parameter(name, value=list(value) if isinstance(value, tuple) else value)

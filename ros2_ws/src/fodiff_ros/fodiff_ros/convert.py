@@ -70,7 +70,7 @@ def _in_square(x: float, y: float, what: str) -> tuple[float, float]:
     raise MessageError(f"{what} = ({x!r}, {y!r}) is outside the unit square")
 
 
-def _doubles(values: np.ndarray) -> array.array:
+def _doubles(values: np.ndarray) -> array.array[float]:
     result = array.array("d")
     result.frombytes(np.ascontiguousarray(values, dtype=np.float64).tobytes())
     return result
@@ -223,7 +223,7 @@ def _checked_cells(message: CoverageState) -> list[RobotCell]:
     ids = [cell.robot_id for cell in message.cells]
     if ids != sorted(set(ids)):
         raise MessageError(f"CoverageState robot ids {ids} are not increasing and unique")
-    return message.cells
+    return list(message.cells)
 
 
 def _cell_report(cell: RobotCell) -> CellReport:

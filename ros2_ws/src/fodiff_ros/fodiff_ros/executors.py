@@ -7,17 +7,20 @@ SingleThreadedExecutor here (measured: 7,500 vs 900 three-hop steps/s in one pro
 
 from __future__ import annotations
 
+from types import ModuleType
+
 from rclpy.context import Context
 from rclpy.executors import Executor, SingleThreadedExecutor
 
+events_executor: ModuleType | None
 try:
-    from rclpy.experimental import EventsExecutor
+    from rclpy.experimental import events_executor
 except ImportError:  # rclpy older than Jazzy
-    EventsExecutor = None
+    events_executor = None
 
 
 def make_executor(context: Context | None = None) -> Executor:
     """Return the fastest single-threaded executor this rclpy offers."""
-    if EventsExecutor is not None:
-        return EventsExecutor(context=context)
+    if events_executor is not None:
+        return events_executor.EventsExecutor(context=context)  # type: ignore[no-any-return]
     return SingleThreadedExecutor(context=context)

@@ -14,7 +14,8 @@ from typing import Any, TypeVar
 from fodiff_core.scenario import ParamSpec
 from fodiff_ros.errors import MessageError
 from fodiff_ros.local_bus import LocalBus
-from rclpy.clock import Clock, ClockType
+from rclpy.clock import Clock
+from rclpy.clock_type import ClockType
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 from rclpy.qos import QoSProfile
@@ -99,7 +100,7 @@ class LockstepNode(Node):
         """Wall seconds since the protocol last moved on."""
         return time.monotonic() - self._last_progress
 
-    def send(self, publisher: Publisher, message: Any, snapshot: Any) -> None:
+    def send(self, publisher: Publisher[Any], message: Any, snapshot: Any) -> None:
         """Publish ``message`` and post ``snapshot``, the value it was made from, on the bus."""
         publisher.publish(message)
         self.sent[publisher.topic_name] += 1

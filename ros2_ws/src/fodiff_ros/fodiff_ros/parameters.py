@@ -22,6 +22,7 @@ from rclpy.exceptions import (
     ParameterException,
 )
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 
 _ROS_TYPES = {
     "bool": ParameterType.PARAMETER_BOOL,
@@ -41,15 +42,15 @@ def descriptor(spec: ParamSpec) -> ParameterDescriptor:
         additional_constraints=f"allowed: {spec.allowed()}",
         read_only=True,
     )
-    bounded = spec.low is not None and spec.high is not None
-    if bounded and spec.type == "float" and math.isfinite(spec.low) and math.isfinite(spec.high):
+    low, high = spec.low, spec.high
+    if low is None or high is None:
+        return result
+    if spec.type == "float" and math.isfinite(low) and math.isfinite(high):
         result.floating_point_range = [
-            FloatingPointRange(from_value=float(spec.low), to_value=float(spec.high), step=0.0)
+            FloatingPointRange(from_value=float(low), to_value=float(high), step=0.0)
         ]
-    if bounded and spec.type == "int":
-        result.integer_range = [
-            IntegerRange(from_value=int(spec.low), to_value=int(spec.high), step=1)
-        ]
+    if spec.type == "int":
+        result.integer_range = [IntegerRange(from_value=int(low), to_value=int(high), step=1)]
     return result
 
 
@@ -67,9 +68,11 @@ def declare(node: Node, specs: Iterable[ParamSpec]) -> dict[str, Any]:
     """
     values: dict[str, Any] = {}
     for spec in specs:
-        default = list(spec.default) if spec.type == "float_list" else spec.default
+        default: Any = list(spec.default) if isinstance(spec.default, tuple) else spec.default
         try:
-            parameter = node.declare_parameter(spec.name, default, descriptor(spec))
+            parameter: Parameter[Any] = node.declare_parameter(
+                spec.name, default, descriptor(spec)
+            )
         except (InvalidParameterTypeException, InvalidParameterValueException) as err:
             raise ParameterError(
                 f"{spec.name}: {err}; expected {spec.type}, allowed {spec.allowed()}"

@@ -23,7 +23,7 @@ LINGER_SECONDS = 0.5
 def run_node(factory: Callable[[], LockstepNode], args: Sequence[str] | None = None) -> int:
     """Create the node with ``factory`` and spin it until it finishes; return the exit code."""
     try:
-        with rclpy.init(args=args):
+        with rclpy.init(args=None if args is None else list(args)):
             try:
                 node = factory()
             except ParameterError as err:
