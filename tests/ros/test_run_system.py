@@ -64,6 +64,17 @@ def test_existing_outputs_are_never_overwritten(tmp_path: Path) -> None:
     assert summary.read_text() == "keep me"
 
 
+def test_a_source_leaving_the_square_is_refused_before_anything_starts(tmp_path: Path) -> None:
+    bag = tmp_path / "bag"
+    completed = run_script(
+        "run_system.py", "--scenario", "moving", "--duration", "32", "--bag", str(bag)
+    )
+    assert completed.returncode == 2
+    assert "leaves the unit square at t = 30.808 s" in completed.stderr
+    assert "run.duration <= 30.804 s" in completed.stderr
+    assert not bag.exists()
+
+
 def _group_members(group: int) -> list[int]:
     members = []
     for entry in Path("/proc").iterdir():

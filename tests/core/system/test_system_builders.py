@@ -1,11 +1,22 @@
 """Scenario parameters reach the core objects they configure."""
 
+import dataclasses
 import math
 
+import pytest
+from fodiff_core import driver
+from fodiff_core.errors import ParameterError
 from fodiff_core.fractional import ExactHistory, SOEHistory
 from fodiff_core.pde import CircularPath, StaticPath
 from fodiff_core.scenario import PRESETS, Scenario
-from fodiff_core.system import field_model, point_sources, robot_params, sensor_area
+from fodiff_core.system import (
+    FieldStep,
+    check_sources_in_square,
+    field_model,
+    point_sources,
+    robot_params,
+    sensor_area,
+)
 
 
 def test_field_model_carries_every_field_parameter():
@@ -81,3 +92,21 @@ def test_robot_params_map_gains_limits_and_zero_means_unlimited():
     assert limited.spray.capacity == 3.0
     assert (limited.dynamics.order, limited.motion.form) == ("first", "mass")
     assert limited.motion.method == limited.spray.method == "grunwald"
+
+
+def test_a_source_path_leaving_the_square_is_refused_before_the_run():
+    moving = PRESETS["moving"]
+    dt = moving.field.dt
+    # eq. (29): y = 0.2 + 0.3 sin(2 pi t / 50) < 0 from t = 25 + 25 asin(2/3) / pi = 30.80...
+    first_outside = math.ceil((25.0 + 25.0 * math.asin(2.0 / 3.0) / math.pi) / dt)
+    check_sources_in_square(moving, first_outside - 1)  # every step inside: accepted
+    FieldStep(moving, first_outside - 1)
+    with pytest.raises(ParameterError, match=r"leaves the unit square at t = 30\.808 s") as err:
+        FieldStep(moving, first_outside)
+    assert "run.duration <= 30.804 s" in str(err.value)
+    with pytest.raises(ParameterError, match="leaves the unit square"):
+        driver.run(moving, duration=32.0)  # refused at once, not after 30.8 s of stepping
+    longer = dataclasses.replace(moving, run=dataclasses.replace(moving.run, duration=32.0))
+    with pytest.raises(ParameterError, match="leaves the unit square"):
+        FieldStep(longer)  # the node's case: the scenario's own duration
+    check_sources_in_square(PRESETS["static"], 10**5)  # a static source never leaves

@@ -18,7 +18,7 @@ from fodiff_core import driver
 from fodiff_core.driver import RunResult, paper_table
 from fodiff_core.errors import ParameterError
 from fodiff_core.scenario import PRESETS, Scenario, load_scenario
-from fodiff_core.system import FieldSnapshot
+from fodiff_core.system import FieldSnapshot, check_sources_in_square
 from rclpy.executors import ExternalShutdownException
 
 from fodiff_bringup.launch import Outcome, run_in_process, run_processes
@@ -134,6 +134,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     options = parser().parse_args(argv)
     try:
         scenario = scenario_from_options(options)
+        check_sources_in_square(scenario, scenario.n_steps)
     except (ParameterError, FileNotFoundError) as err:
         print(f"run_system: {err}", file=sys.stderr)
         return 2

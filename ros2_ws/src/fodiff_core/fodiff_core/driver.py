@@ -198,7 +198,8 @@ def run(
 
     Raises:
         ParameterError: a duration that is not a positive whole number of steps, a bad
-            ``progress_every``, or a ``lost`` entry naming no robot or losing all of them.
+            ``progress_every``, a ``lost`` entry naming no robot or losing all of them, or
+            a source that leaves the unit square within the run.
     """
     dt = scenario.field.dt
     n_steps = (
@@ -216,7 +217,7 @@ def run(
     }
     if len(loss) == count and min(loss.values()) <= n_steps:
         raise ParameterError(f"lost = {dict(loss)!r} loses every robot; keep at least one")
-    field = FieldStep(scenario)
+    field = FieldStep(scenario, n_steps)
     coordinator = CoordinatorStep(scenario)
     actuators = [ActuatorStep(scenario, robot_id) for robot_id in range(count)]
     robots = {actuator.robot_id: actuator.state() for actuator in actuators}  # ActuatorState(0)

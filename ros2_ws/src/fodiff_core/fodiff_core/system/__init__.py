@@ -9,6 +9,7 @@ from fodiff_core.system.actuator_step import ActuatorStep
 from fodiff_core.system.builders import (
     HISTORIES,
     SOURCES,
+    check_sources_in_square,
     field_model,
     point_sources,
     robot_params,
@@ -37,6 +38,7 @@ __all__ = [
     "FieldStep",
     "LockstepError",
     "SprayCommandData",
+    "check_sources_in_square",
     "field_model",
     "point_sources",
     "robot_params",

@@ -10,6 +10,7 @@ from collections.abc import Callable, Mapping
 from types import MappingProxyType
 
 from fodiff_core.control import Dynamics, MotionGains, RobotParams, SprayGains
+from fodiff_core.errors import ParameterError
 from fodiff_core.fractional import ExactHistory, HistoryMode, SOEHistory
 from fodiff_core.pde import (
     Boundary,
@@ -81,6 +82,30 @@ def field_model(scenario: Scenario) -> FieldModel:
 def point_sources(scenario: Scenario) -> tuple[PointSource, ...]:
     """The pollution sources ``f_d`` of the scenario (none, static, or eq. 29-30)."""
     return SOURCES[scenario.source.kind](scenario.source)
+
+
+def check_sources_in_square(scenario: Scenario, n_steps: int) -> None:
+    """Refuse, before the run, a source path that leaves the unit square by step ``n_steps``.
+
+    The solver can place a source only inside the square. The paper's circle of eq. (29)
+    leaves it for part of its period (from about t = 30.8 s).
+
+    Raises:
+        ParameterError: the first time t_k, k <= n_steps, at which a source is outside.
+    """
+    dt = scenario.field.dt
+    for number, source in enumerate(point_sources(scenario)):
+        if isinstance(source.path, StaticPath):
+            continue  # checked when built
+        for k in range(n_steps + 1):
+            x, y = source.path.position(k * dt)
+            if not (0.0 <= x <= 1.0 and 0.0 <= y <= 1.0):
+                raise ParameterError(
+                    f"source {number} ({scenario.source.kind}) leaves the unit square at "
+                    f"t = {k * dt:.6g} s, at ({x:.6g}, {y:.6g}); the run lasts "
+                    f"{n_steps * dt:.6g} s: allowed run.duration <= {(k - 1) * dt:.6g} s for "
+                    "this path, or a path inside [0, 1] x [0, 1]"
+                )
 
 
 def _unlimited_if_zero(value: float) -> float:

@@ -6,7 +6,7 @@ from collections.abc import Sequence
 
 from fodiff_core.pde import FieldSolver, Spray
 from fodiff_core.scenario import Scenario
-from fodiff_core.system.builders import field_model, point_sources
+from fodiff_core.system.builders import check_sources_in_square, field_model, point_sources
 from fodiff_core.system.errors import LockstepError
 from fodiff_core.system.snapshots import FieldSnapshot, SprayCommandData, frozen_array
 
@@ -14,8 +14,14 @@ from fodiff_core.system.snapshots import FieldSnapshot, SprayCommandData, frozen
 class FieldStep:
     """Owns the field of eq. (10); publishes its state at ``t_k`` and advances it on sprays."""
 
-    def __init__(self, scenario: Scenario) -> None:
-        """Set up phi = 0 at t = 0 with the scenario's sources."""
+    def __init__(self, scenario: Scenario, n_steps: int | None = None) -> None:
+        """Set up phi = 0 at t = 0 with the scenario's sources, for a run of ``n_steps``.
+
+        Raises:
+            ParameterError: a source leaves the unit square within the run (``n_steps``,
+                default the scenario's).
+        """
+        check_sources_in_square(scenario, scenario.n_steps if n_steps is None else n_steps)
         self.scenario = scenario
         self._solver = FieldSolver(field_model(scenario), point_sources(scenario))
 
