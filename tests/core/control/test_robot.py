@@ -13,8 +13,8 @@ from fodiff_core.control import (
     Robot,
     RobotParams,
     SprayGains,
-    StepOrderError,
 )
+from fodiff_core.errors import StepOrderError
 from fodiff_core.fractional import ExactHistory, SOEHistory
 
 Drive = Callable[..., dict[str, np.ndarray]]  # the `drive` fixture (conftest.py)

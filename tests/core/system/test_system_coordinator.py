@@ -5,9 +5,10 @@ import dataclasses
 import numpy as np
 import pytest
 from fodiff_core.coverage import cell_stats
+from fodiff_core.errors import StepOrderError
 from fodiff_core.pde import Grid
 from fodiff_core.scenario import PRESETS, Scenario
-from fodiff_core.system import CoordinatorStep, LockstepError
+from fodiff_core.system import CoordinatorStep
 
 GRID = Grid()
 POINTS = GRID.sensor_positions()
@@ -116,7 +117,7 @@ def test_positions_given_in_any_order_give_the_same_snapshot():
 
 def test_update_for_the_wrong_step_or_without_robots_is_refused():
     coordinator = CoordinatorStep(Scenario())
-    with pytest.raises(LockstepError, match="coverage update for step 1; expected step 0"):
+    with pytest.raises(StepOrderError, match="coverage update for step 1; expected step 0"):
         coordinator.update(1, _density(0), _positions(0))
-    with pytest.raises(LockstepError, match="no live robot"):
+    with pytest.raises(StepOrderError, match="no live robot"):
         coordinator.update(0, _density(0), {})

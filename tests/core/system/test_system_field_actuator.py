@@ -5,9 +5,9 @@ import math
 
 import numpy as np
 import pytest
-from fodiff_core.errors import ParameterError
+from fodiff_core.errors import ParameterError, StepOrderError
 from fodiff_core.scenario import PRESETS, Scenario
-from fodiff_core.system import ActuatorStep, FieldStep, LockstepError, SprayCommandData
+from fodiff_core.system import ActuatorStep, FieldStep, SprayCommandData
 
 
 def _advance(field, steps, commands=()):
@@ -52,10 +52,10 @@ def test_field_sums_sprays_in_robot_order_whatever_their_arrival_order():
 
 def test_field_refuses_commands_of_another_step_or_duplicates():
     field = FieldStep(Scenario())
-    with pytest.raises(LockstepError, match="spray command of robot 1 is for step 3"):
+    with pytest.raises(StepOrderError, match="spray command of robot 1 is for step 3"):
         field.advance([SprayCommandData(3, 1, (0.5, 0.5), 0.0)])
     twice = [SprayCommandData(0, 1, (0.5, 0.5), 0.0)] * 2
-    with pytest.raises(LockstepError, match="several spray commands"):
+    with pytest.raises(StepOrderError, match="several spray commands"):
         field.advance(twice)
 
 
@@ -95,12 +95,12 @@ def test_uncontrolled_actuator_never_moves_or_sprays():
 
 def test_actuator_refuses_calls_out_of_order():
     actuator = ActuatorStep(Scenario(), 0)
-    with pytest.raises(LockstepError, match="advance at step 0 before control"):
+    with pytest.raises(StepOrderError, match="advance at step 0 before control"):
         actuator.advance()
-    with pytest.raises(LockstepError, match="coverage for step 4; the robot is at step 0"):
+    with pytest.raises(StepOrderError, match="coverage for step 4; the robot is at step 0"):
         actuator.control(4, (0.5, 0.5), 0.0, 0.0)
     actuator.control(0, (0.5, 0.5), 0.0, 0.0)
-    with pytest.raises(LockstepError, match="control called twice at step 0"):
+    with pytest.raises(StepOrderError, match="control called twice at step 0"):
         actuator.control(0, (0.5, 0.5), 0.0, 0.0)
 
 

@@ -20,6 +20,14 @@ class ParameterError(FodiffError, ValueError):
     """A parameter is missing, of the wrong type, or outside its allowed range."""
 
 
+class StepOrderError(FodiffError, RuntimeError):
+    """A stepping object was driven out of its order.
+
+    It got data for another step, or its calls came in the wrong order (a robot: control at
+    t_k, then advance; the step objects: DESIGN.md's lockstep protocol).
+    """
+
+
 def _interval(low: float | None, high: float | None, low_open: bool, high_open: bool) -> str:
     left = "(" if low_open or low is None else "["
     right = ")" if high_open or high is None else "]"

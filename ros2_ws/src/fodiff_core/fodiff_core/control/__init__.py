@@ -6,7 +6,6 @@ mass-scaled eq. 23) and the FOPI spray law (eq. 26) of one robot, stepped by
 """
 
 from fodiff_core.control.dynamics import ORDERS, Dynamics, DynamicsOrder, integrate, saturate
-from fodiff_core.control.errors import StepOrderError
 from fodiff_core.control.motion import FORMS, MotionGains, MotionLaw
 from fodiff_core.control.robot import PAPER_PARAMS, Command, Robot, RobotParams
 from fodiff_core.control.spray import SprayGains, SprayLaw
@@ -24,7 +23,6 @@ __all__ = [
     "RobotParams",
     "SprayGains",
     "SprayLaw",
-    "StepOrderError",
     "integrate",
     "saturate",
 ]

@@ -18,10 +18,9 @@ from numpy.typing import ArrayLike
 
 from fodiff_core.control.checks import check_point
 from fodiff_core.control.dynamics import Dynamics, integrate
-from fodiff_core.control.errors import StepOrderError
 from fodiff_core.control.motion import MotionGains, MotionLaw
 from fodiff_core.control.spray import SprayGains, SprayLaw
-from fodiff_core.errors import ParameterError, check_real
+from fodiff_core.errors import ParameterError, StepOrderError, check_real
 
 # A time within this fraction of dt of a step time is that step (k * dt rounding).
 _TIME_TOLERANCE = 1e-6

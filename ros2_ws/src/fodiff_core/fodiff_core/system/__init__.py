@@ -16,7 +16,6 @@ from fodiff_core.system.builders import (
     sensor_area,
 )
 from fodiff_core.system.coordinator_step import CoordinatorStep
-from fodiff_core.system.errors import LockstepError
 from fodiff_core.system.field_step import FieldStep
 from fodiff_core.system.snapshots import (
     ActuatorSnapshot,
@@ -36,7 +35,6 @@ __all__ = [
     "CoverageSnapshot",
     "FieldSnapshot",
     "FieldStep",
-    "LockstepError",
     "SprayCommandData",
     "check_sources_in_square",
     "field_model",

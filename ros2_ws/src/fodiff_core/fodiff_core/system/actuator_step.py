@@ -6,10 +6,9 @@ import numpy as np
 import numpy.typing as npt
 
 from fodiff_core.control import Robot
-from fodiff_core.errors import check_int
+from fodiff_core.errors import StepOrderError, check_int
 from fodiff_core.scenario import Scenario
 from fodiff_core.system.builders import robot_params
-from fodiff_core.system.errors import LockstepError
 from fodiff_core.system.snapshots import ActuatorSnapshot, SprayCommandData, point
 
 
@@ -66,15 +65,15 @@ class ActuatorStep:
             The spray over ``[t_k, t_{k+1}]``, at the position at ``t_k``.
 
         Raises:
-            LockstepError: ``step`` is not the robot's step, or control ran twice.
+            StepOrderError: ``step`` is not the robot's step, or control ran twice.
         """
         if step != self._step:
-            raise LockstepError(
+            raise StepOrderError(
                 f"robot {self.robot_id}: coverage for step {step}; the robot is at step "
                 f"{self._step}"
             )
         if self._motion is not None:
-            raise LockstepError(f"robot {self.robot_id}: control called twice at step {step}")
+            raise StepOrderError(f"robot {self.robot_id}: control called twice at step {step}")
         position = point(self._robot.position)
         if self._enabled:
             command = self._robot.control(self._robot.t, centroid, mass, mean)
@@ -87,10 +86,10 @@ class ActuatorStep:
         """Integrate the dynamics to ``t_{k+1}`` and return ActuatorState(k+1).
 
         Raises:
-            LockstepError: ``control`` was not called at this step.
+            StepOrderError: ``control`` was not called at this step.
         """
         if self._motion is None:
-            raise LockstepError(
+            raise StepOrderError(
                 f"robot {self.robot_id}: advance at step {self._step} before control"
             )
         if self._enabled:

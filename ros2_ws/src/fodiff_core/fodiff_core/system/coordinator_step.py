@@ -8,10 +8,10 @@ import numpy as np
 import numpy.typing as npt
 
 from fodiff_core.coverage import SensorLayout, cell_polygons
+from fodiff_core.errors import StepOrderError
 from fodiff_core.pde import Grid
 from fodiff_core.scenario import Scenario
 from fodiff_core.system.builders import sensor_area
-from fodiff_core.system.errors import LockstepError
 from fodiff_core.system.snapshots import CellReport, CoverageSnapshot, Point, frozen_array, point
 
 
@@ -51,13 +51,13 @@ class CoordinatorStep:
                 is dropped (lost) and its held centroid forgotten.
 
         Raises:
-            LockstepError: ``step`` is not the expected step, or no robot is left.
+            StepOrderError: ``step`` is not the expected step, or no robot is left.
         """
         if step != self._step:
-            raise LockstepError(f"coverage update for step {step}; expected step {self._step}")
+            raise StepOrderError(f"coverage update for step {step}; expected step {self._step}")
         ids = sorted(positions)
         if not ids:
-            raise LockstepError(f"step {step}: no live robot to cover the square")
+            raise StepOrderError(f"step {step}: no live robot to cover the square")
         robots = np.array([point(positions[robot_id]) for robot_id in ids], dtype=np.float64)
         stats = self._layout.cell_stats(sensors, robots, self.scenario.coverage.sensing_radius)
         refreshed = self.scenario.is_coverage_step(step)

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+from fodiff_core.errors import StepOrderError
 from fodiff_core.pde import FieldSolver, Spray
 from fodiff_core.scenario import Scenario
 from fodiff_core.system.builders import check_sources_in_square, field_model, point_sources
-from fodiff_core.system.errors import LockstepError
 from fodiff_core.system.snapshots import FieldSnapshot, SprayCommandData, frozen_array
 
 
@@ -54,15 +54,15 @@ class FieldStep:
         the result does not depend on message timing.
 
         Raises:
-            LockstepError: a command for another step, or two commands from one robot.
+            StepOrderError: a command for another step, or two commands from one robot.
         """
         ordered = sorted(commands, key=lambda command: command.robot_id)
         ids = [command.robot_id for command in ordered]
         if len(set(ids)) != len(ids):
-            raise LockstepError(f"step {self.step}: several spray commands from robots {ids}")
+            raise StepOrderError(f"step {self.step}: several spray commands from robots {ids}")
         for command in ordered:
             if command.step != self.step:
-                raise LockstepError(
+                raise StepOrderError(
                     f"spray command of robot {command.robot_id} is for step {command.step}; "
                     f"the field is at step {self.step}"
                 )
