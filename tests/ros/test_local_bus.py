@@ -1,4 +1,4 @@
-"""The local bus: posting order, no nesting, turns for timers, failures kept, DDS untouched."""
+"""The local bus: posting order, no nesting, turns for timers, failures kept, DDS on demand."""
 
 from __future__ import annotations
 
@@ -97,7 +97,7 @@ def test_a_failing_handler_stops_the_bus_and_is_kept(spun: tuple[Any, LocalBus])
     assert later == []
 
 
-def test_a_node_on_the_bus_still_publishes_on_dds_and_listens_on_the_bus(
+def test_a_node_on_the_bus_publishes_on_dds_only_for_dds_subscribers(
     rclpy_context: Any, spun: tuple[Any, LocalBus]
 ) -> None:
     executor, bus = spun
@@ -105,17 +105,33 @@ def test_a_node_on_the_bus_still_publishes_on_dds_and_listens_on_the_bus(
     heard: list[Any] = []
     listener = LockstepNode("listener", bus=bus, context=rclpy_context)
     listener.listen(SprayCommand, "spray", LOCKSTEP, heard.append, _never_converted)
+    for node in (talker, listener):
+        executor.add_node(node)
+    publisher = talker.create_publisher(SprayCommand, "spray", LOCKSTEP)
+    built: list[SprayCommand] = []
+
+    def build() -> SprayCommand:
+        built.append(SprayCommand(robot_id=2, rate=-1.5))
+        return built[-1]
+
+    first, second = object(), object()
+    talker.send(publisher, first, build)  # only bus subscribers: no message is built
+    assert spin_until(executor, lambda: len(heard) == 1, timeout=10.0)
+    assert heard == [first]  # the very object, not a decoded copy
+    assert built == []
+    assert talker.sent["/spray"] == 0
+
     outside: list[SprayCommand] = []
     plain = LockstepNode("plain", context=rclpy_context)  # no bus: over DDS
     plain.create_subscription(SprayCommand, "spray", outside.append, LOCKSTEP)
-    for node in (talker, listener, plain):
-        executor.add_node(node)
-    publisher = talker.create_publisher(SprayCommand, "spray", LOCKSTEP)
-    snapshot = object()
-    talker.send(publisher, SprayCommand(robot_id=2, rate=-1.5), snapshot)
-    assert spin_until(executor, lambda: heard and outside, timeout=10.0)
-    assert heard == [snapshot]  # the very object, not a decoded copy
+    executor.add_node(plain)
+    assert spin_until(executor, lambda: publisher.get_subscription_count() == 1, timeout=10.0)
+    talker.send(publisher, second, build)
+    assert spin_until(executor, lambda: len(heard) == 2 and outside, timeout=10.0)
+    assert heard == [first, second]
+    assert len(built) == 1
     assert (outside[0].robot_id, outside[0].rate) == (2, -1.5)
+    assert talker.sent["/spray"] == 1
     assert sorted(talker.subscriber_names("spray")) == ["listener", "plain"]
     for node in (talker, listener, plain):
         node.destroy_node()

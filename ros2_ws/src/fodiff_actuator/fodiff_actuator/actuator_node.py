@@ -9,6 +9,7 @@ node only translates.
 from __future__ import annotations
 
 import dataclasses
+from functools import partial
 from typing import Any
 
 from fodiff_core.errors import ParameterError
@@ -131,7 +132,7 @@ class ActuatorNode(LockstepNode):
         self._send_state(self.core.state())
 
     def _send_state(self, snapshot: ActuatorSnapshot) -> None:
-        self.send(self.state_publisher, actuator_state_msg(snapshot, self.dt_ns), snapshot)
+        self.send(self.state_publisher, snapshot, partial(actuator_state_msg, snapshot, self.dt_ns))
 
     def _on_coverage(self, coverage: CoverageSnapshot) -> None:
         if not self.announced or self.finished:
@@ -148,7 +149,7 @@ class ActuatorNode(LockstepNode):
             self.finish(EXIT_FAILED, f"the coordinator declared robot {self.robot_id} lost")
             return
         command = self.core.control(step, cell.centroid, cell.mass, cell.mean)
-        self.send(self.spray_publisher, spray_command_msg(command, self.dt_ns), command)
+        self.send(self.spray_publisher, command, partial(spray_command_msg, command, self.dt_ns))
         self.progressed()
         if step >= self.last_step:
             self.finish(reason=f"run complete at step {step}")

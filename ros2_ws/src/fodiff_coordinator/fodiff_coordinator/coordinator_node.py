@@ -9,6 +9,7 @@ declared lost. The numerics are fodiff_core's CoordinatorStep; this node only tr
 
 from __future__ import annotations
 
+from functools import partial
 from typing import Any
 
 from fodiff_core.system import ActuatorSnapshot, CoordinatorStep, FieldSnapshot
@@ -108,9 +109,14 @@ class CoordinatorNode(LockstepNode):
     ) -> None:
         live_positions = {i: positions[i].position for i in sorted(self.live)}
         snapshot = self.core.update(step, field.sensors, live_positions)
-        self.send(self.coverage_publisher, coverage_state_msg(snapshot, self.dt_ns), snapshot)
+        self.send(
+            self.coverage_publisher, snapshot, partial(coverage_state_msg, snapshot, self.dt_ns)
+        )
         if snapshot.refreshed or step % self.scenario.cvt_steps == 0:
-            self.marker_publisher.publish(coverage_markers(snapshot, live_positions, self.dt_ns))
+            self.publish_watched(
+                self.marker_publisher,
+                partial(coverage_markers, snapshot, live_positions, self.dt_ns),
+            )
         del self.fields[step]
         self.positions.pop(step, None)
         self.progressed()

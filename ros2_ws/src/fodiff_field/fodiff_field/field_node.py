@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import time
 from enum import Enum, auto
+from functools import partial
 from typing import Any
 
 from fodiff_core.scenario import ParamSpec
@@ -159,10 +160,10 @@ class FieldNode(LockstepNode):
 
     def _publish_state(self) -> None:
         snapshot = self.core.state()
-        self.clock_publisher.publish(clock_msg(snapshot.step, self.dt_ns))
-        self.send(self.state_publisher, field_state_msg(snapshot, self.dt_ns), snapshot)
+        self.publish_watched(self.clock_publisher, partial(clock_msg, snapshot.step, self.dt_ns))
+        self.send(self.state_publisher, snapshot, partial(field_state_msg, snapshot, self.dt_ns))
         if self.image_every and snapshot.step % self.image_every == 0:
-            self.image_publisher.publish(field_image(snapshot, self.dt_ns))
+            self.publish_watched(self.image_publisher, partial(field_image, snapshot, self.dt_ns))
         self.phase = Phase.WAITING
         self.progressed()
         self._advance_if_complete()

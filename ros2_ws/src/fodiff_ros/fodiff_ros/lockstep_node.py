@@ -80,7 +80,7 @@ class LockstepNode(Node):
         self.finished = False
         self.exit_code = EXIT_OK
         self.rejected: Counter[str] = Counter()
-        self.sent: Counter[str] = Counter()  # messages published by send, by topic
+        self.sent: Counter[str] = Counter()  # messages published, by topic
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._last_progress = time.monotonic()
 
@@ -100,12 +100,27 @@ class LockstepNode(Node):
         """Wall seconds since the protocol last moved on."""
         return time.monotonic() - self._last_progress
 
-    def send(self, publisher: Publisher[Any], message: Any, snapshot: Any) -> None:
-        """Publish ``message`` and post ``snapshot``, the value it was made from, on the bus."""
-        publisher.publish(message)
-        self.sent[publisher.topic_name] += 1
-        if self.bus is not None:
+    def send(self, publisher: Publisher[Any], snapshot: Any, build: Callable[[], Any]) -> None:
+        """Publish the message ``build()`` makes of ``snapshot``, and post the snapshot on the bus.
+
+        With a bus the nodes of this process take the snapshot, so the message is built and
+        published only when a subscriber over DDS (a recorder, another process) is matched:
+        building it costs more than the numerics of some nodes' steps.
+        """
+        if self.bus is None:
+            self._publish(publisher, build)
+        else:
+            self.publish_watched(publisher, build)
             self.bus.post(publisher.topic_name, snapshot)
+
+    def publish_watched(self, publisher: Publisher[Any], build: Callable[[], Any]) -> None:
+        """Publish ``build()`` if some subscriber is matched (the check costs about 1 us)."""
+        if publisher.get_subscription_count() > 0:
+            self._publish(publisher, build)
+
+    def _publish(self, publisher: Publisher[Any], build: Callable[[], Any]) -> None:
+        publisher.publish(build())
+        self.sent[publisher.topic_name] += 1
 
     def listen(
         self,
