@@ -89,12 +89,12 @@ def _group_members(group: int) -> list[int]:
 
 
 @pytest.mark.slow
-def test_ctrl_c_stops_every_node_and_keeps_the_bag_whole(tmp_path: Path) -> None:
+@pytest.mark.parametrize("layout", [["--processes"], []], ids=["processes", "one process"])
+def test_ctrl_c_stops_every_node_and_keeps_the_bag_whole(tmp_path: Path, layout: list[str]) -> None:
     bag = tmp_path / "bag"
     # A terminal's Ctrl-C signals the whole foreground process group: do the same.
     process = subprocess.Popen(
-        [sys.executable, RUN_SYSTEM, "--processes", "--realtime-factor", "0.5",
-         "--bag", str(bag)],
+        [sys.executable, RUN_SYSTEM, *layout, "--realtime-factor", "0.5", "--bag", str(bag)],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
