@@ -18,6 +18,7 @@ Run from the repository root, inside the environment (``source scripts/env.sh``)
 from __future__ import annotations
 
 import argparse
+import itertools
 import os
 import statistics
 import time
@@ -96,19 +97,24 @@ def main() -> None:
     options.add_argument("--repeat", type=int, default=3, help="runs of each layout (default 3)")
     options.add_argument("--scenario", default="static", help="preset name (default static)")
     arguments = options.parse_args()
-    # A domain of its own: other ROS processes on this machine must not join the runs. The
-    # test suite takes the domains 10 to 232 and plain ROS sessions 0, so take one of 1 to 9.
-    os.environ["ROS_DOMAIN_ID"] = str(1 + os.getpid() % 9)
+    # Domains of its own: other ROS processes on this machine must not join the runs. The
+    # test suite takes the domains 10 to 232 and plain ROS sessions 0, so take 1 to 9, a new
+    # one for every run: a run then never meets what the run before it left in discovery.
+    domains = itertools.cycle(range(1, 10))
+    first_domain = 1 + os.getpid() % 9
+    for _ in range(first_domain - 1):
+        next(domains)
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     scenario = preset(arguments.scenario)
     duration = scenario.run.duration
     runs: dict[str, list[Timing]] = {name: [] for name in LAYOUTS}
     for _ in range(arguments.repeat):
         for name, layout in LAYOUTS.items():  # interleaved, so the load hits all alike
+            os.environ["ROS_DOMAIN_ID"] = str(next(domains))
             runs[name].append(layout(scenario))
     print(
         f"{scenario.run.name}: {scenario.n_steps} steps, {duration} s simulated, median of "
-        f"{arguments.repeat} interleaved runs, ROS_DOMAIN_ID={os.environ['ROS_DOMAIN_ID']}"
+        f"{arguments.repeat} interleaved runs, ROS domains from {first_domain}, one per run"
     )
     print(
         f"{'layout':>16}  {'stepping s':>10}  {'steps/s':>8}  {'x real time':>11}  {'total s':>8}"
