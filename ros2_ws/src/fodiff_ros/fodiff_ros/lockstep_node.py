@@ -89,7 +89,8 @@ class LockstepNode(Node):
         return self.create_timer(period, callback, clock=self._steady)
 
     def watchdog(self, callback: Callable[[], None], timeout: float) -> Timer:
-        """A wall-time timer checking waits of ``timeout`` seconds, often enough to keep it."""
+        """A wall-time timer for waits of ``timeout`` seconds: it ticks at least four times a
+        timeout, and no more often than every ``WATCHDOG_PERIOD``."""
         return self.steady_timer(min(WATCHDOG_PERIOD, timeout / 4), callback)
 
     def progressed(self) -> None:
