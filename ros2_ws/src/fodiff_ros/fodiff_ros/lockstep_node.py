@@ -89,8 +89,11 @@ class LockstepNode(Node):
         return self.create_timer(period, callback, clock=self._steady)
 
     def watchdog(self, callback: Callable[[], None], timeout: float) -> Timer:
-        """A wall-time timer for waits of ``timeout`` seconds: it ticks at least four times a
-        timeout, and no more often than every ``WATCHDOG_PERIOD``."""
+        """A wall-time timer for waits of ``timeout`` seconds.
+
+        It ticks every ``min(WATCHDOG_PERIOD, timeout / 4)`` seconds: rarely, since ticks cost
+        CPU, yet at least four times a timeout.
+        """
         return self.steady_timer(min(WATCHDOG_PERIOD, timeout / 4), callback)
 
     def progressed(self) -> None:
