@@ -13,8 +13,9 @@ from fodiff_bringup.message_yaml import echo_text, message_to_yaml
 from fodiff_core import driver
 from fodiff_core.scenario import preset
 from fodiff_msgs.msg import CoverageState, FieldState, RobotCell
+from fodiff_testing.processes import SCRIPTS, run_script
 from geometry_msgs.msg import Point
-from tools_support import PROCESS_TIMEOUT, SCRIPTS, Recorded, run_script
+from tools_support import PROCESS_TIMEOUT, Recorded
 
 
 def field_state() -> FieldState:
@@ -96,7 +97,8 @@ def test_coverage_state_yaml_nests_cells_and_cuts_long_lists() -> None:
 
 def test_echo_of_a_bag_prints_its_messages_in_order(recorded: Recorded) -> None:
     completed = run_script(
-        "echo.py", ["/coverage/state", "--bag", str(recorded.bag), "--no-arr"]
+        "echo.py", "/coverage/state", "--bag", str(recorded.bag), "--no-arr",
+        timeout=PROCESS_TIMEOUT,
     )
     assert completed.returncode == 0, completed.stderr
     documents = parse_echo(completed.stdout)
@@ -108,7 +110,9 @@ def test_echo_of_a_bag_prints_its_messages_in_order(recorded: Recorded) -> None:
 
 
 def test_echo_reports_a_topic_that_never_appears() -> None:
-    completed = run_script("echo.py", ["/no/such/topic", "--once", "--timeout", "0.5"])
+    completed = run_script(
+        "echo.py", "/no/such/topic", "--once", "--timeout", "0.5", timeout=PROCESS_TIMEOUT
+    )
     assert completed.returncode == 1
     assert "no publisher of /no/such/topic" in completed.stderr
     assert completed.stdout == ""
@@ -126,7 +130,9 @@ def test_echo_once_prints_a_live_field_state_with_the_runs_numbers() -> None:
         stderr=subprocess.DEVNULL,
     )
     try:
-        completed = run_script("echo.py", ["/field/state", "--once", "--timeout", "20"])
+        completed = run_script(
+            "echo.py", "/field/state", "--once", "--timeout", "20", timeout=PROCESS_TIMEOUT
+        )
     finally:
         if graph.poll() is None:
             graph.send_signal(signal.SIGINT)

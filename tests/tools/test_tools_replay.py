@@ -13,12 +13,13 @@ from fodiff_bringup.bag import messages
 from fodiff_bringup.replay import OTHER_TOPICS, replay, topic_qos
 from fodiff_msgs.msg import CoverageState, FieldState
 from fodiff_ros.qos import LOCKSTEP, with_depth
+from fodiff_testing.processes import SCRIPTS, stop
 from fodiff_testing.waiting import spin_until
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
-from tools_support import PROCESS_TIMEOUT, SCRIPTS, Recorded
+from tools_support import PROCESS_TIMEOUT, Recorded
 
 
 def test_replay_gives_lockstep_topics_the_graphs_transient_local_qos() -> None:
@@ -67,9 +68,7 @@ def test_replay_republishes_every_field_state_and_clock_of_the_bag(
         _, stderr = player.communicate(timeout=PROCESS_TIMEOUT)
         spin_until(executor, lambda: False, timeout=0.2)  # anything still on its way
     finally:
-        if player.poll() is None:
-            player.kill()
-            player.wait(timeout=PROCESS_TIMEOUT)
+        stop(player, timeout=PROCESS_TIMEOUT)
         executor.shutdown()
         node.destroy_node()
     assert player.returncode == 0, stderr
@@ -144,9 +143,7 @@ def test_replay_stops_cleanly_on_ctrl_c(recorded: Recorded, rclpy_context: Any) 
         player.send_signal(signal.SIGINT)
         _, stderr = player.communicate(timeout=PROCESS_TIMEOUT)
     finally:
-        if player.poll() is None:
-            player.kill()
-            player.wait(timeout=PROCESS_TIMEOUT)
+        stop(player, timeout=PROCESS_TIMEOUT)
         executor.shutdown()
         node.destroy_node()
     assert player.returncode == 130
