@@ -223,7 +223,8 @@ def _checked_cells(message: CoverageState) -> list[RobotCell]:
     ids = [cell.robot_id for cell in message.cells]
     if ids != sorted(set(ids)):
         raise MessageError(f"CoverageState robot ids {ids} are not increasing and unique")
-    return list(message.cells)
+    cells: list[RobotCell] = message.cells
+    return cells
 
 
 def _cell_report(cell: RobotCell) -> CellReport:
