@@ -123,11 +123,8 @@ class _Session:
         """
         over: Future[bool] = Future()
 
-        def failed() -> bool:
-            return self.bus is not None and self.bus.failure is not None
-
         def check() -> None:
-            if not over.done() and (done() or failed()):
+            if not over.done() and (done() or self._bus_failure() is not None):
                 over.set_result(True)
 
         timer = self.monitor.steady_timer(OVER_CHECK_PERIOD, check)
@@ -138,10 +135,14 @@ class _Session:
                 )
         finally:
             self.monitor.destroy_timer(timer)
-        if self.bus is not None and self.bus.failure is not None:
-            raise self.bus.failure
+        failure = self._bus_failure()
+        if failure is not None:
+            raise failure
         if not self.context.ok():
             raise ExternalShutdownException()
+
+    def _bus_failure(self) -> Exception | None:
+        return None if self.bus is None else self.bus.failure
 
     def drain_recorder(self, graph: Sequence[LockstepNode]) -> None:
         """Spin until the recorder holds every lockstep message ``graph`` sent (bounded).
