@@ -100,17 +100,15 @@ def main() -> None:
     # Domains of its own: other ROS processes on this machine must not join the runs. The
     # test suite takes the domains 10 to 232 and plain ROS sessions 0, so take 1 to 9, a new
     # one for every run: a run then never meets what the run before it left in discovery.
-    domains = itertools.cycle(range(1, 10))
+    runs_started = itertools.count(os.getpid())
     first_domain = 1 + os.getpid() % 9
-    for _ in range(first_domain - 1):
-        next(domains)
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     scenario = preset(arguments.scenario)
     duration = scenario.run.duration
     runs: dict[str, list[Timing]] = {name: [] for name in LAYOUTS}
     for _ in range(arguments.repeat):
         for name, layout in LAYOUTS.items():  # interleaved, so the load hits all alike
-            os.environ["ROS_DOMAIN_ID"] = str(next(domains))
+            os.environ["ROS_DOMAIN_ID"] = str(1 + next(runs_started) % 9)
             runs[name].append(layout(scenario))
     print(
         f"{scenario.run.name}: {scenario.n_steps} steps, {duration} s simulated, median of "
