@@ -79,6 +79,17 @@ def check_int(name: str, value: Any, *, low: int | None = None, high: int | None
     return int(value)
 
 
+def check_finite_array(name: str, array: np.ndarray, allowed: str) -> None:
+    """Raise ParameterError naming the first non-finite entry of ``array`` and its index."""
+    finite = np.isfinite(array)
+    if not finite.all():
+        index = tuple(int(i) for i in np.argwhere(~finite)[0])
+        raise ParameterError(
+            f"{name} has the non-finite value {float(array[index])!r} at index {index}; "
+            f"allowed: {allowed}"
+        )
+
+
 def check_choice(name: str, value: Any, choices: tuple[str, ...]) -> str:
     """Return ``value`` if it is one of ``choices``, or raise ParameterError listing them."""
     if value not in choices:

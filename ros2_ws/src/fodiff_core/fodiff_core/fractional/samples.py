@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fodiff_core.errors import ParameterError, check_int
+from fodiff_core.errors import ParameterError, check_finite_array, check_int
 
 
 def check_shape(name: str, shape: object) -> tuple[int, ...]:
@@ -38,11 +38,5 @@ def as_sample(owner: str, value: ArrayLike, shape: tuple[int, ...]) -> NDArray[n
         raise ParameterError(
             f"{owner} has shape {sample.shape}; allowed: the operator's shape {shape}"
         )
-    finite = np.isfinite(sample)
-    if not finite.all():
-        index = tuple(int(i) for i in np.argwhere(~finite)[0])
-        raise ParameterError(
-            f"{owner} has the non-finite value {float(sample[index])!r} at index {index}; "
-            f"allowed: finite reals of shape {shape}"
-        )
+    check_finite_array(owner, sample, f"finite reals of shape {shape}")
     return sample

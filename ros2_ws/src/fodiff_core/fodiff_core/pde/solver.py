@@ -9,7 +9,7 @@ import numpy.typing as npt
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
-from fodiff_core.errors import ParameterError
+from fodiff_core.errors import ParameterError, check_finite_array
 from fodiff_core.fractional import CaputoL1
 from fodiff_core.pde.boundary import assemble_boundary
 from fodiff_core.pde.laplacian import flux_matrix
@@ -26,13 +26,7 @@ def _node_array(name: str, value: npt.ArrayLike, shape: tuple[int, int]) -> Floa
     array = np.array(value, dtype=np.float64)
     if array.shape != shape:
         raise ParameterError(f"{name} has shape {array.shape}; allowed shape {shape}")
-    finite = np.isfinite(array)
-    if not finite.all():
-        index = tuple(int(i) for i in np.argwhere(~finite)[0])
-        raise ParameterError(
-            f"{name} has the non-finite value {float(array[index])!r} at index {index}; "
-            f"allowed: finite reals"
-        )
+    check_finite_array(name, array, "finite reals")
     return array
 
 
