@@ -127,9 +127,8 @@ class FieldNode(LockstepNode):
         return [i for i in sorted(self.live) if self.count_publishers(f"actuator_{i}/spray") < 1]
 
     def _discovered(self) -> bool:
-        if not self._coordinator_discovered():
-            return False
-        if len(self.subscriber_names("field/state")) < 1 + self.listeners:
+        listeners = self.subscriber_names("field/state")
+        if "coordinator" not in listeners or len(listeners) < 1 + self.listeners:
             return False
         return not self._undiscovered_robots()
 
