@@ -32,7 +32,7 @@ def test_control_moves_robots_and_sprays_in_the_graph() -> None:
 
 
 def test_bag_replays_into_the_same_time_series(tmp_path: Path) -> None:
-    # On the local bus (the default) the nodes still publish every message on DDS.
+    # On the local bus (the default) the nodes still publish every message the recorder takes.
     bag = tmp_path / "static_bag"
     outcome = run_in_process(short("static"), bag=bag, wall_timeout=120.0)
     assert outcome.complete, outcome.failures

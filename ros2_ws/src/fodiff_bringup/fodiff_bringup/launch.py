@@ -183,9 +183,10 @@ def run_in_process(
 ) -> Outcome:
     """All nodes, the monitor and the recorder in one process and one executor.
 
-    Every lockstep message is published on DDS (the recorder and other processes see them
-    all); with ``intra_process`` the nodes and the monitor get each other's snapshots from
-    a :class:`LocalBus` instead of decoding DDS messages, which is several times faster.
+    Every lockstep message with a DDS subscriber is published there (the recorder and other
+    processes see them all); with ``intra_process`` the nodes and the monitor get each
+    other's snapshots from a :class:`LocalBus` instead of decoding DDS messages, which is
+    several times faster.
 
     Args:
         scenario: What to run.

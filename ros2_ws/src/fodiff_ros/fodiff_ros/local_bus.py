@@ -3,9 +3,9 @@
 rclpy has no intra-process communication (rclcpp has): a message between two nodes of one
 process is serialised, taken and rebuilt as Python objects like one between processes, and
 in the lockstep graph that costs more than the numerics. With a bus, a node still publishes
-every message on DDS (bags, ``ros2 topic echo`` and other processes see the same topics), and
-also posts the core snapshot it converted the message from; nodes of the same process
-subscribe to the bus instead of DDS, so they get that very object. The numbers cannot
+every message that has a DDS subscriber (bags, ``ros2 topic echo`` and other processes see
+the same topics), and posts the core snapshot the message is made from; nodes of the same
+process subscribe to the bus instead of DDS, so they get that very object. The numbers cannot
 differ from the DDS path: the conversions keep every float64 bit (tests prove both).
 
 Deliveries are queued and run as executor tasks, a batch at a time, so a handler that
