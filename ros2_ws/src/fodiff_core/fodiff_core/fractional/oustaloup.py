@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
+import importlib
 import math
+from types import ModuleType
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.signal import bilinear_zpk, freqz_sos, sosfilt, zpk2sos
 
 from fodiff_core.errors import ParameterError, check_int, check_real
 
@@ -14,6 +15,15 @@ from .samples import as_sample, check_shape
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
+
+
+def _signal() -> ModuleType:
+    """scipy.signal, imported on first use.
+
+    Importing it takes about half a second, and every node imports this package while only
+    Oustaloup filters need it.
+    """
+    return importlib.import_module("scipy.signal")
 
 
 class OustaloupFilter:
@@ -67,7 +77,10 @@ class OustaloupFilter:
         zeros = -w_low * ratio ** ((2 * i - 1 - self.nu) / (2 * self.order))
         poles = -w_low * ratio ** ((2 * i - 1 + self.nu) / (2 * self.order))
         self.zpk = (zeros, poles, w_high**self.nu)
-        self._sos = zpk2sos(*bilinear_zpk(zeros, poles, w_high**self.nu, fs=1.0 / self.dt))
+        signal = _signal()
+        self._sos = signal.zpk2sos(
+            *signal.bilinear_zpk(zeros, poles, w_high**self.nu, fs=1.0 / self.dt)
+        )
         self._state = np.zeros((self._sos.shape[0], 2, *self._shape))
         self._value = np.zeros(self._shape)
 
@@ -79,7 +92,7 @@ class OustaloupFilter:
     def frequency_response(self, omega: ArrayLike) -> ComplexArray:
         """The discrete filter's response ``G(e^{jω dt})`` at the angular frequencies ``omega``."""
         w = np.atleast_1d(np.asarray(omega, dtype=np.float64)) * self.dt
-        response: ComplexArray = freqz_sos(self._sos, worN=w)[1]
+        response: ComplexArray = _signal().freqz_sos(self._sos, worN=w)[1]
         return response
 
     def update(self, sample: ArrayLike) -> FloatArray:
@@ -89,6 +102,8 @@ class OustaloupFilter:
             ParameterError: the sample has the wrong shape or a non-finite entry.
         """
         value = as_sample("OustaloupFilter.update(sample)", sample, self._shape)
-        output, self._state = sosfilt(self._sos, value[np.newaxis], axis=0, zi=self._state)
+        output, self._state = _signal().sosfilt(
+            self._sos, value[np.newaxis], axis=0, zi=self._state
+        )
         self._value = output[0]
         return self._value.copy()
