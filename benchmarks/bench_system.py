@@ -1,7 +1,8 @@
 """Speed of the whole system: the 6 s static scenario headless, in one process, per process.
 
 "one process" hands snapshots between the nodes on the local bus (the default); "one process,
-DDS" sends them over DDS as between processes, to show what the bus saves.
+DDS" sends them over DDS as between processes, to show what the bus saves. "processes" is one
+process per node.
 
 The layouts run side by side in one run (the machine is shared and noisy: compare the
 ratios, not the absolute numbers). For the ROS layouts the stepping time runs from the
@@ -83,11 +84,15 @@ def on_graph(launcher: Callable[..., Outcome], **options: Any) -> Callable[[Scen
     return timed
 
 
+# The ROS layouts run as run_system.py runs them: the launcher's monitor listens to
+# field/state only. "full monitor" adds its five other topics (what the bit-identity tests
+# watch), to show what they cost the publishers.
 LAYOUTS: dict[str, Callable[[Scenario], Timing]] = {
     "headless": headless,
-    "one process": on_graph(run_in_process),
-    "one process, DDS": on_graph(run_in_process, intra_process=False),
-    "processes": on_graph(run_processes),
+    "one process": on_graph(run_in_process, metrics_only=True),
+    "one process, DDS": on_graph(run_in_process, intra_process=False, metrics_only=True),
+    "processes": on_graph(run_processes, metrics_only=True),
+    "processes, full monitor": on_graph(run_processes),
 }
 
 
@@ -115,7 +120,7 @@ def main() -> None:
         f"{arguments.repeat} interleaved runs, ROS domains from {first_domain}, one per run"
     )
     print(
-        f"{'layout':>16}  {'stepping s':>10}  {'steps/s':>8}  {'x real time':>11}  {'total s':>8}"
+        f"{'layout':>24}  {'stepping s':>10}  {'steps/s':>8}  {'x real time':>11}  {'total s':>8}"
     )
     stepping = {}
     for name, timings in runs.items():
@@ -123,7 +128,7 @@ def main() -> None:
         total = statistics.median(timing.total for timing in timings)
         stepping[name] = seconds
         print(
-            f"{name:>16}  {seconds:10.3f}  {scenario.n_steps / seconds:8.0f}  "
+            f"{name:>24}  {seconds:10.3f}  {scenario.n_steps / seconds:8.0f}  "
             f"{duration / seconds:11.2f}  {total:8.2f}"
         )
     base = stepping["headless"]

@@ -22,6 +22,21 @@ def test_graph_in_one_process_equals_headless_driver(name: str, intra_process: b
     assert_identical(outcome.result, headless(name))
 
 
+@pytest.mark.parametrize("intra_process", [True, False], ids=["local bus", "dds"])
+def test_metrics_only_monitor_records_the_field_metrics_alone(intra_process: bool) -> None:
+    # What run_system uses: the field's metrics bit for bit, no robot rows.
+    outcome = run_in_process(
+        short("static"), wall_timeout=120.0, intra_process=intra_process, metrics_only=True
+    )
+    assert outcome.complete, outcome.failures
+    reference = headless("static")
+    for series in ("t", "amount", "l2_norm_nodal", "l2_norm", "peak", "wasted"):
+        assert np.array_equal(getattr(outcome.result, series), getattr(reference, series))
+    for series in ("positions", "centroids", "spray_rates"):
+        assert np.isnan(getattr(outcome.result, series)).all()
+    assert outcome.result.samples() == reference.samples()
+
+
 def test_control_moves_robots_and_sprays_in_the_graph() -> None:
     # Guards the identity test against a graph that only relays zeros.
     reference = headless("static")

@@ -80,6 +80,7 @@ class _Session:
         progress: Progress | None,
         *,
         intra_process: bool,
+        metrics_only: bool,
     ) -> None:
         """Create the context, the bus (if ``intra_process``), the monitor and the recorder."""
         self.context = Context()
@@ -88,7 +89,9 @@ class _Session:
         self.nodes: list[Node] = []
         self.bus = self.add(LocalBus(self.context)) if intra_process else None
         self.monitor = self.add(
-            MonitorNode(scenario, progress, bus=self.bus, context=self.context)
+            MonitorNode(
+                scenario, progress, metrics_only=metrics_only, bus=self.bus, context=self.context
+            )
         )
         self.recorder = (
             self.add(
@@ -180,6 +183,7 @@ def run_in_process(
     extra_nodes: Callable[[Context], Sequence[Node]] | None = None,
     on_built: Callable[[list[LockstepNode]], None] | None = None,
     intra_process: bool = True,
+    metrics_only: bool = False,
 ) -> Outcome:
     """All nodes, the monitor and the recorder in one process and one executor.
 
@@ -199,9 +203,12 @@ def run_in_process(
         on_built: Called with the graph's nodes (field, coordinator, actuators) once built.
         intra_process: Deliver between the nodes of this process on a local bus (else
             over DDS, as between processes; messages from other nodes then reach them too).
+        metrics_only: See ``run_processes``.
     """
     started = time.monotonic()
-    session = _Session(scenario, bag, progress, intra_process=intra_process)
+    session = _Session(
+        scenario, bag, progress, intra_process=intra_process, metrics_only=metrics_only
+    )
     try:
         options = {**(node_options or {}), "lockstep.listeners": session.listeners}
         graph = [
@@ -282,6 +289,7 @@ def run_processes(
     wall_timeout: float = 3600.0,
     order: Sequence[str] | None = None,
     start_delay: float = 0.0,
+    metrics_only: bool = False,
 ) -> Outcome:
     """Every node in its own process (through the entry scripts), monitored from here.
 
@@ -294,12 +302,18 @@ def run_processes(
         wall_timeout: Longest wall time of the whole run.
         order: Node names in start order (default: field, coordinator, actuators).
         start_delay: Wall seconds between two process starts.
+        metrics_only: The monitor listens to field/state only. The result then holds the
+            field's metrics (all the tables and the summary need), and NaN in the robots'
+            positions, centroids and spray rates; the bag, if any, still holds every topic.
+            Each topic the monitor listens to costs its publisher a delivery a step.
     """
     started = time.monotonic()
     with tempfile.TemporaryDirectory(prefix="fodiff-") as scratch:
         parameter_file = Path(scratch) / "scenario.yaml"
         parameter_file.write_text(scenario_yaml(scenario), encoding="utf-8")
-        session = _Session(scenario, bag, progress, intra_process=False)
+        session = _Session(
+            scenario, bag, progress, intra_process=False, metrics_only=metrics_only
+        )
         commands = node_commands(
             parameter_file,
             range(scenario.robots.count),

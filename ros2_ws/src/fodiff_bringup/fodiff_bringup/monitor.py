@@ -32,11 +32,14 @@ class StepAssembler:
     FieldState(k), CoverageState(k) and the robots' SprayCommand(k) (which carry the
     positions at t_k, so ActuatorState is not needed) arrive in any order, so every part is
     held by step until the step is complete (a lost robot is simply absent). The first
-    message of a kind for a step counts, as in the nodes; a repeat is ignored.
+    message of a kind for a step counts, as in the nodes; a repeat is ignored. With
+    ``metrics_only`` a step is complete with its FieldState, and only the field's metrics
+    are recorded (the robots' rows stay NaN).
     """
 
-    def __init__(self, scenario: Scenario) -> None:
+    def __init__(self, scenario: Scenario, *, metrics_only: bool = False) -> None:
         self.scenario = scenario
+        self.metrics_only = metrics_only
         self.recorder = SeriesRecorder(scenario.n_steps, scenario.robots.count)
         # step -> key -> the first message of that step (key: robot id, or 0 for the field
         # and the coverage, which have one message per step)
@@ -63,14 +66,19 @@ class StepAssembler:
         while True:
             step = self.recorded + 1
             field = self.fields.get(step, {}).get(0)
-            coverage = self.coverage.get(step, {}).get(0)
-            if field is None or coverage is None:
+            if field is None:
                 return
-            ids = [cell.robot_id for cell in coverage.cells]
-            commands = self.commands.get(step, {})
-            if not set(ids) <= set(commands):
-                return
-            self.recorder.record(field, coverage, [commands[i] for i in ids])
+            if self.metrics_only:
+                self.recorder.record_field(field)
+            else:
+                coverage = self.coverage.get(step, {}).get(0)
+                if coverage is None:
+                    return
+                ids = [cell.robot_id for cell in coverage.cells]
+                commands = self.commands.get(step, {})
+                if not set(ids) <= set(commands):
+                    return
+                self.recorder.record(field, coverage, [commands[i] for i in ids])
             for parts in (self.fields, self.coverage, self.commands):
                 parts.pop(step, None)
             self.recorded = step
@@ -91,12 +99,21 @@ class MonitorNode(LockstepNode):
     It listens like any node, on the bus of its process if it has one (then it gets the very
     snapshots the nodes publish), else over DDS; not to the robots' states, since the spray
     commands carry the same positions and every subscriber costs each publish a delivery.
+    With ``metrics_only`` it listens to field/state alone, which is all the paper's tables
+    and the run summary need: one delivery a step instead of six between processes.
     """
 
-    def __init__(self, scenario: Scenario, progress: Progress | None = None, **kwargs: Any) -> None:
+    def __init__(
+        self,
+        scenario: Scenario,
+        progress: Progress | None = None,
+        *,
+        metrics_only: bool = False,
+        **kwargs: Any,
+    ) -> None:
         super().__init__("fodiff_monitor", **kwargs)
         self.scenario = scenario
-        self.steps = StepAssembler(scenario)
+        self.steps = StepAssembler(scenario, metrics_only=metrics_only)
         self.progress = progress
         qos = with_depth(LOCKSTEP, MONITOR_DEPTH)
         settings = scenario.field
@@ -110,6 +127,8 @@ class MonitorNode(LockstepNode):
             settings.ny,
             settings.dt,
         )
+        if metrics_only:
+            return
         self.listen(
             CoverageState,
             "coverage/state",

@@ -168,10 +168,15 @@ def main(argv: Sequence[str] | None = None) -> int:
                 progress=progress,
                 ros_arguments=["-p", f"lockstep.timeout:={options.timeout!r}"],
                 field_arguments=["-p", f"realtime_factor:={options.realtime_factor!r}"],
+                metrics_only=True,
             )
         else:
             outcome = run_in_process(
-                scenario, bag=options.bag, node_options=node_options, progress=progress
+                scenario,
+                bag=options.bag,
+                node_options=node_options,
+                progress=progress,
+                metrics_only=True,
             )
     except (KeyboardInterrupt, ExternalShutdownException):  # Ctrl-C: rclpy may raise either
         print("\nrun_system: interrupted; every node stopped, the bag is closed", file=sys.stderr)

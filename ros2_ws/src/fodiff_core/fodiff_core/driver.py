@@ -155,16 +155,21 @@ class SeriesRecorder:
     def record(
         self, field: FieldSnapshot, coverage: CoverageSnapshot, commands: list[SprayCommandData]
     ) -> None:
+        self.record_field(field)
         k = field.step
-        self.t[k] = field.t
-        for name, series in self.metrics.items():
-            series[k] = getattr(field, name)
         for cell in coverage.cells:
             self.centroids[k, cell.robot_id] = cell.centroid
         for command in commands:
             self.positions[k, command.robot_id] = command.position
             self.spray_rates[k, command.robot_id] = command.rate
         self.refreshed[k] = coverage.refreshed
+
+    def record_field(self, field: FieldSnapshot) -> None:
+        """Record the time and the field's metrics of step ``field.step`` only."""
+        k = field.step
+        self.t[k] = field.t
+        for name, series in self.metrics.items():
+            series[k] = getattr(field, name)
 
     def result(self, scenario: Scenario) -> RunResult:
         return RunResult(
