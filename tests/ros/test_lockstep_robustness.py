@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-from fodiff_bringup.bag import read_run
+from fodiff_bringup.bag import messages, read_run, records
 from fodiff_bringup.launch import run_in_process
 from fodiff_core import driver
 from fodiff_msgs.msg import CoverageState, FieldState, SprayCommand
@@ -16,8 +16,12 @@ from fodiff_ros.qos import LOCKSTEP
 from fodiff_testing.runs import assert_identical, headless, short
 from rclpy.context import Context
 from rclpy.node import Node
+from rclpy.serialization import serialize_message
 
 pytestmark = pytest.mark.ros
+
+
+FULL_FIELD = serialize_message(FieldState(nx=30, ny=30, concentration=[1.0] * 841))
 
 
 class HostilePeer(Node):
@@ -32,7 +36,7 @@ class HostilePeer(Node):
         self.create_timer(0.003, self._attack)
 
     def _attack(self) -> None:
-        kind = self.sent % 5
+        kind = self.sent % 7
         if kind == 0:  # not a number
             self.sprays.publish(SprayCommand(robot_id=0, rate=math.nan))
         elif kind == 1:  # a spray that would add pollutant
@@ -41,8 +45,12 @@ class HostilePeer(Node):
             self.sprays.publish(SprayCommand(robot_id=3, rate=-1.0))
         elif kind == 3:  # a field of the wrong size
             self.fields.publish(FieldState(nx=30, ny=30, concentration=[1.0, 2.0]))
-        else:  # an unknown unit
+        elif kind == 4:  # an unknown unit
             self.coverage.publish(CoverageState(unit="furlongs"))
+        elif kind == 5:  # bytes that are no SprayCommand at all
+            self.sprays.publish(b"\x00\x01\x00\x00\xff")
+        else:  # a FieldState cut short in its concentrations
+            self.fields.publish(FULL_FIELD[: len(FULL_FIELD) // 2])
         self.sent += 1
 
 
@@ -67,6 +75,8 @@ def test_hostile_messages_are_rejected_counted_and_change_nothing(tmp_path: Path
     assert_identical(outcome.result, headless("static"))
     # The bag kept recording through the attack and still replays into the same run.
     assert_identical(read_run(bag, short("static")), headless("static"))
+    # It holds the undecodable bytes as they came; the tools that print messages skip them.
+    assert sum(1 for _ in messages(bag)) < sum(1 for _ in records(bag))
 
 
 def test_robot_that_never_appears_is_declared_lost_and_the_run_goes_on() -> None:

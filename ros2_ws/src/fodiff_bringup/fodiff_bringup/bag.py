@@ -1,14 +1,15 @@
 """Read a recorded fodiff bag back into the run's time series.
 
-The bag holds the raw CDR bytes of every message; they are deserialised with rclpy into the
-very messages the nodes exchanged and assembled by the monitor's StepAssembler, so a bag
-gives back the same ``RunResult`` as the live run (and as the headless driver).
+The bag holds the raw CDR bytes of every message. ``read_run`` decodes the lockstep topics
+as the nodes do and assembles them with the monitor's StepAssembler, so a bag gives back the
+same ``RunResult`` as the live run (and as the headless driver); ``messages`` gives rclpy's
+message objects of every topic, for tools that print them.
 """
 
 from __future__ import annotations
 
 import contextlib
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -21,6 +22,7 @@ from fodiff_ros.convert import (
 )
 from fodiff_ros.errors import MessageError
 from fodiff_ros.topics import message_class
+from fodiff_ros.wire import decode
 from rclpy.serialization import deserialize_message
 from rosbags.rosbag2 import Reader
 
@@ -46,31 +48,51 @@ def records(path: str | Path, topics: set[str] | None = None) -> Iterator[tuple[
 
 
 def messages(path: str | Path) -> Iterator[tuple[str, int, Any]]:
-    """(topic, timestamp in ns, rclpy message) of every message in the bag, in bag order."""
+    """(topic, timestamp in ns, rclpy message) of every message in the bag, in bag order.
+
+    Records that are no message of their topic's type (a hostile peer's bytes, which the
+    recorder keeps as they came) are left out.
+    """
     classes = {topic: message_class(kind) for topic, kind in topic_types(path).items()}
     for topic, timestamp, data in records(path):
-        yield topic, timestamp, deserialize_message(data, classes[topic])
+        try:
+            message = deserialize_message(data, classes[topic])
+        except Exception:  # rclpy raises its RMWError for bytes it cannot decode
+            continue
+        yield topic, timestamp, message
 
 
 def read_run(path: str | Path, scenario: Scenario) -> RunResult:
     """The time series of the run recorded in the bag at ``path``.
 
-    Malformed messages (a hostile peer's, which the nodes rejected too) are skipped.
+    Malformed messages (a hostile peer's, which the nodes rejected too) are skipped, also
+    bytes that are no message at all: the lockstep topics are decoded as the nodes decode
+    them (``fodiff_ros.wire``).
     """
     steps = StepAssembler(scenario)
-    for topic, _, message in messages(path):
-        with contextlib.suppress(MessageError):
-            _add(steps, scenario, topic.strip("/").split("/"), message)
+    types = topic_types(path)
+    for topic, _, data in records(path):
+        parts = topic.strip("/").split("/")
+        add = _adder(steps, scenario, parts)
+        if add is not None:
+            with contextlib.suppress(MessageError):
+                add(decode(data, types[topic]))
     return steps.result()
 
 
-def _add(steps: StepAssembler, scenario: Scenario, parts: list[str], message: Any) -> None:
+def _adder(
+    steps: StepAssembler, scenario: Scenario, parts: list[str]
+) -> Callable[[Any], None] | None:
+    """What takes a message of the topic ``parts`` into ``steps`` (None: not needed)."""
     settings = scenario.field
     if parts == ["field", "state"]:
-        steps.add_field(field_snapshot(message, settings.nx, settings.ny, settings.dt))
-    elif parts == ["coverage", "state"]:
-        steps.add_coverage(coverage_snapshot(message, settings.dt))
-    elif len(parts) == 2 and parts[0].startswith("actuator_") and parts[1] == "spray":
+        return lambda message: steps.add_field(
+            field_snapshot(message, settings.nx, settings.ny, settings.dt)
+        )
+    if parts == ["coverage", "state"]:
+        return lambda message: steps.add_coverage(coverage_snapshot(message, settings.dt))
+    if len(parts) == 2 and parts[0].startswith("actuator_") and parts[1] == "spray":
         # the robots' states are not needed: their positions come with the commands
         robot_id = int(parts[0].removeprefix("actuator_"))
-        steps.add_command(spray_command_data(message, robot_id))
+        return lambda message: steps.add_command(spray_command_data(message, robot_id))
+    return None

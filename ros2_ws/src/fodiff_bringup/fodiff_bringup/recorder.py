@@ -14,33 +14,19 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from ament_index_python.packages import get_package_share_directory
 from fodiff_ros.qos import with_depth
 from fodiff_ros.topics import matching_qos, message_class
+from fodiff_ros.wire import fodiff_typestore
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from rclpy.serialization import deserialize_message
 from rosbags.interfaces import Connection
 from rosbags.rosbag2 import StoragePlugin, Writer
-from rosbags.typesys import Stores, get_types_from_msg, get_typestore
-from rosbags.typesys.store import Typestore
 from rosgraph_msgs.msg import Clock
 
 DISCOVERY_PERIOD = 0.25  # wall seconds between looks for new topics
 RECORDER_DEPTH = 1000  # messages a subscription may hold while the recorder is busy
 SCENARIO_KEY = "fodiff.scenario"  # bag custom data: the run's scenario as a parameter file
-
-
-def fodiff_typestore() -> Typestore:
-    """The Kilted typestore plus the fodiff_msgs definitions installed with the workspace."""
-    store = get_typestore(Stores.ROS2_KILTED)
-    definitions: dict[str, Any] = {}
-    for path in sorted(Path(get_package_share_directory("fodiff_msgs"), "msg").glob("*.msg")):
-        definitions.update(
-            get_types_from_msg(path.read_text(encoding="utf-8"), f"fodiff_msgs/msg/{path.stem}")
-        )
-    store.register(definitions)
-    return store
 
 
 class RecorderNode(Node):

@@ -1,13 +1,14 @@
 """Messages <-> core snapshots, bit for bit, with validation of everything that comes in.
 
-Outgoing conversions copy float64 values unchanged; incoming ones reject (MessageError) any
-message whose sizes, ids or values cannot come from a sound peer, so a node can count it and
-go on. Stamps are simulated time ``t_k = k dt``, computed in integer nanoseconds.
+Outgoing conversions build rosbags' message objects (``fodiff_ros.wire`` encodes them) and
+copy float64 values unchanged; incoming ones read any message object with the fields of
+the type (rosbags' as decoded from the wire, or rclpy's) and reject (MessageError) one whose
+sizes, ids or values cannot come from a sound peer, so a node can count it and go on. Stamps
+are simulated time ``t_k = k dt``, computed in integer nanoseconds.
 """
 
 from __future__ import annotations
 
-import array
 import math
 
 import numpy as np
@@ -20,8 +21,8 @@ from fodiff_core.system import (
     SprayCommandData,
 )
 from fodiff_core.system.snapshots import frozen_array
-from fodiff_msgs.msg import ActuatorState, CoverageState, FieldState, RobotCell, SprayCommand
 from fodiff_ros.errors import MessageError
+from fodiff_ros.wire import Message, rosbags_class
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Header
 
@@ -70,32 +71,51 @@ def _in_square(x: float, y: float, what: str) -> tuple[float, float]:
     raise MessageError(f"{what} = ({x!r}, {y!r}) is outside the unit square")
 
 
-def _doubles(values: np.ndarray) -> array.array[float]:
-    result = array.array("d")
-    result.frombytes(np.ascontiguousarray(values, dtype=np.float64).tobytes())
-    return result
+def _header(step: int, dt_ns: int) -> Message:
+    """The Header of step ``step``'s messages: its simulated time, frame map."""
+    sec, nanosec = divmod(step * dt_ns, 1_000_000_000)
+    return _HEADER(stamp=_TIME(sec=sec, nanosec=nanosec), frame_id=FRAME_ID)
+
+
+def _point(x: float, y: float) -> Message:
+    return _POINT(x=x, y=y, z=0.0)
+
+
+_TIME = rosbags_class("builtin_interfaces/msg/Time")
+_HEADER = rosbags_class("std_msgs/msg/Header")
+_POINT = rosbags_class("geometry_msgs/msg/Point")
+_VECTOR3 = rosbags_class("geometry_msgs/msg/Vector3")
+_FIELD_STATE = rosbags_class("fodiff_msgs/msg/FieldState")
+_ACTUATOR_STATE = rosbags_class("fodiff_msgs/msg/ActuatorState")
+_SPRAY_COMMAND = rosbags_class("fodiff_msgs/msg/SprayCommand")
+_COVERAGE_STATE = rosbags_class("fodiff_msgs/msg/CoverageState")
+_ROBOT_CELL = rosbags_class("fodiff_msgs/msg/RobotCell")
 
 
 # --- FieldState ---------------------------------------------------------------------------
 
 
-def field_state_msg(snapshot: FieldSnapshot, dt_ns: int) -> FieldState:
+def field_state_msg(snapshot: FieldSnapshot, dt_ns: int) -> Message:
     """FieldState of a field snapshot."""
-    message = FieldState()
-    stamp(message.header, snapshot.step, dt_ns)
-    message.step = snapshot.step
-    message.nx, message.ny = snapshot.nx, snapshot.ny
-    message.x_min, message.x_max, message.y_min, message.y_max = 0.0, 1.0, 0.0, 1.0
-    message.concentration = _doubles(snapshot.sensors)
-    message.amount = snapshot.amount
-    message.l2_norm_nodal = snapshot.l2_norm_nodal
-    message.l2_norm = snapshot.l2_norm
-    message.peak = snapshot.peak
-    message.wasted = snapshot.wasted
-    return message
+    return _FIELD_STATE(
+        header=_header(snapshot.step, dt_ns),
+        step=snapshot.step,
+        nx=snapshot.nx,
+        ny=snapshot.ny,
+        x_min=0.0,
+        x_max=1.0,
+        y_min=0.0,
+        y_max=1.0,
+        concentration=np.ascontiguousarray(snapshot.sensors, dtype=np.float64),
+        amount=snapshot.amount,
+        l2_norm_nodal=snapshot.l2_norm_nodal,
+        l2_norm=snapshot.l2_norm,
+        peak=snapshot.peak,
+        wasted=snapshot.wasted,
+    )
 
 
-def field_snapshot(message: FieldState, nx: int, ny: int, dt: float) -> FieldSnapshot:
+def field_snapshot(message: Message, nx: int, ny: int, dt: float) -> FieldSnapshot:
     """Field snapshot of a FieldState from a grid of ``nx`` x ``ny`` subdivisions.
 
     Raises:
@@ -127,19 +147,19 @@ def field_snapshot(message: FieldState, nx: int, ny: int, dt: float) -> FieldSna
 # --- ActuatorState ------------------------------------------------------------------------
 
 
-def actuator_state_msg(snapshot: ActuatorSnapshot, dt_ns: int) -> ActuatorState:
+def actuator_state_msg(snapshot: ActuatorSnapshot, dt_ns: int) -> Message:
     """ActuatorState of an actuator snapshot."""
-    message = ActuatorState()
-    stamp(message.header, snapshot.step, dt_ns)
-    message.step = snapshot.step
-    message.robot_id = snapshot.robot_id
-    message.position.x, message.position.y = snapshot.position
-    message.velocity.x, message.velocity.y = snapshot.velocity
-    message.sprayed = snapshot.sprayed
-    return message
+    return _ACTUATOR_STATE(
+        header=_header(snapshot.step, dt_ns),
+        step=snapshot.step,
+        robot_id=snapshot.robot_id,
+        position=_point(*snapshot.position),
+        velocity=_VECTOR3(x=snapshot.velocity[0], y=snapshot.velocity[1], z=0.0),
+        sprayed=snapshot.sprayed,
+    )
 
 
-def actuator_snapshot(message: ActuatorState, robot_id: int) -> ActuatorSnapshot:
+def actuator_snapshot(message: Message, robot_id: int) -> ActuatorSnapshot:
     """Actuator snapshot of an ActuatorState received on robot ``robot_id``'s topic.
 
     Raises:
@@ -162,18 +182,18 @@ def actuator_snapshot(message: ActuatorState, robot_id: int) -> ActuatorSnapshot
 # --- SprayCommand -------------------------------------------------------------------------
 
 
-def spray_command_msg(data: SprayCommandData, dt_ns: int) -> SprayCommand:
+def spray_command_msg(data: SprayCommandData, dt_ns: int) -> Message:
     """SprayCommand of a spray command."""
-    message = SprayCommand()
-    stamp(message.header, data.step, dt_ns)
-    message.step = data.step
-    message.robot_id = data.robot_id
-    message.position.x, message.position.y = data.position
-    message.rate = data.rate
-    return message
+    return _SPRAY_COMMAND(
+        header=_header(data.step, dt_ns),
+        step=data.step,
+        robot_id=data.robot_id,
+        position=_point(*data.position),
+        rate=data.rate,
+    )
 
 
-def spray_command_data(message: SprayCommand, robot_id: int) -> SprayCommandData:
+def spray_command_data(message: Message, robot_id: int) -> SprayCommandData:
     """Spray command of a SprayCommand received on robot ``robot_id``'s topic.
 
     Raises:
@@ -196,38 +216,38 @@ def spray_command_data(message: SprayCommand, robot_id: int) -> SprayCommandData
 # --- CoverageState ------------------------------------------------------------------------
 
 
-def coverage_state_msg(snapshot: CoverageSnapshot, dt_ns: int) -> CoverageState:
+def coverage_state_msg(snapshot: CoverageSnapshot, dt_ns: int) -> Message:
     """CoverageState of a coverage snapshot."""
-    message = CoverageState()
-    stamp(message.header, snapshot.step, dt_ns)
-    message.step = snapshot.step
-    message.centroids_refreshed = snapshot.refreshed
-    message.unit = snapshot.unit
-    cells = []
-    for report in snapshot.cells:
-        cell = RobotCell()
-        cell.robot_id = report.robot_id
-        cell.centroid.x, cell.centroid.y = report.centroid
-        cell.mass = report.mass
-        cell.mean_concentration = report.mean
-        cell.polygon = _doubles(report.polygon.ravel())
-        cells.append(cell)
-    message.cells = cells
-    return message
+    return _COVERAGE_STATE(
+        header=_header(snapshot.step, dt_ns),
+        step=snapshot.step,
+        centroids_refreshed=snapshot.refreshed,
+        unit=snapshot.unit,
+        cells=[
+            _ROBOT_CELL(
+                robot_id=report.robot_id,
+                centroid=_point(*report.centroid),
+                mass=report.mass,
+                mean_concentration=report.mean,
+                polygon=np.ascontiguousarray(report.polygon, dtype=np.float64).ravel(),
+            )
+            for report in snapshot.cells
+        ],
+    )
 
 
-def _checked_cells(message: CoverageState) -> list[RobotCell]:
+def _checked_cells(message: Message) -> list[Message]:
     """The cells of a CoverageState whose unit and robot ids are sound."""
     if message.unit not in UNITS:
         raise MessageError(f"CoverageState unit {message.unit!r} is not one of {UNITS}")
     ids = [cell.robot_id for cell in message.cells]
     if ids != sorted(set(ids)):
         raise MessageError(f"CoverageState robot ids {ids} are not increasing and unique")
-    cells: list[RobotCell] = message.cells
+    cells: list[Message] = message.cells
     return cells
 
 
-def _cell_report(cell: RobotCell) -> CellReport:
+def _cell_report(cell: Message) -> CellReport:
     coordinates = np.frombuffer(cell.polygon, dtype=np.float64)
     if coordinates.size % 2 or not np.isfinite(coordinates).all():
         raise MessageError(
@@ -246,7 +266,7 @@ def _cell_report(cell: RobotCell) -> CellReport:
 
 
 def coverage_snapshot(
-    message: CoverageState, dt: float, robot_id: int | None = None
+    message: Message, dt: float, robot_id: int | None = None
 ) -> CoverageSnapshot:
     """Coverage snapshot of a CoverageState; with ``robot_id``, of that robot's cell only.
 

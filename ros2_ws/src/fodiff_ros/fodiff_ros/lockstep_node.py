@@ -14,6 +14,7 @@ from typing import Any, TypeVar
 from fodiff_core.scenario import ParamSpec
 from fodiff_ros.errors import MessageError
 from fodiff_ros.local_bus import LocalBus
+from fodiff_ros.wire import decode, encode, type_name
 from rclpy.clock import Clock
 from rclpy.clock_type import ClockType
 from rclpy.node import Node
@@ -123,7 +124,9 @@ class LockstepNode(Node):
             self._publish(publisher, build)
 
     def _publish(self, publisher: Publisher[Any], build: Callable[[], Any]) -> None:
-        publisher.publish(build())
+        message = build()
+        # rosbags' message objects (the lockstep messages) go out as CDR bytes
+        publisher.publish(message if isinstance(message, publisher.msg_type) else encode(message))
         self.sent[publisher.topic_name] += 1
 
     def listen(
@@ -137,19 +140,25 @@ class LockstepNode(Node):
     ) -> None:
         """Call ``handler`` with the snapshot of every message on ``topic``.
 
-        With a bus, the snapshots are the publishers' own; else each DDS message becomes
-        ``convert(message, *args)``, and one that does not convert is rejected and counted.
+        With a bus, the snapshots are the publishers' own. Else each DDS message is taken
+        as CDR bytes, decoded by ``fodiff_ros.wire`` and becomes ``convert(message, *args)``;
+        one that does not decode or convert is rejected and counted.
         """
         if self.bus is not None:
             self.bus.subscribe(self.resolve_topic_name(topic), self.get_name(), handler)
             return
+        name = type_name(message_type)
 
-        def on_message(message: Any) -> None:
-            snapshot = self.accept(topic, convert, message, *args)
+        def on_message(data: bytes) -> None:
+            snapshot = self.accept(topic, self._decoded, convert, data, name, *args)
             if snapshot is not None:
                 handler(snapshot)
 
-        self.create_subscription(message_type, topic, on_message, qos)
+        self.create_subscription(message_type, topic, on_message, qos, raw=True)
+
+    @staticmethod
+    def _decoded(convert: Callable[..., T], data: bytes, name: str, *args: Any) -> T:
+        return convert(decode(data, name), *args)
 
     def subscriber_names(self, topic: str) -> list[str]:
         """Names of the nodes subscribed to ``topic``, over DDS or on the bus."""
