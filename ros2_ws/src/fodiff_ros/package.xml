@@ -10,6 +10,7 @@
   <exec_depend>fodiff_core</exec_depend>
   <exec_depend>fodiff_msgs</exec_depend>
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>ament_index_python</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
 
