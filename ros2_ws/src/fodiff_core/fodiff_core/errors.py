@@ -50,32 +50,37 @@ def check_real(
     ``low_open``/``high_open`` make the bound strict. The message names the parameter,
     its value and the allowed interval, e.g. ``alpha = 1.5 is outside the allowed range (0, 1)``.
     """
-    allowed = _interval(low, high, low_open, high_open)
+
+    def refused(reason: str) -> ParameterError:  # the interval is written only on failure
+        allowed = _interval(low, high, low_open, high_open)
+        return ParameterError(f"{name} = {value!r} {reason} {allowed}")
+
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         if not (isinstance(value, np.generic) and np.issubdtype(type(value), np.number)):
-            raise ParameterError(
-                f"{name} = {value!r} is not a real number; allowed range {allowed}"
-            )
+            raise refused("is not a real number; allowed range")
         value = value.item()
     number = float(value)
     if not math.isfinite(number):
-        raise ParameterError(f"{name} = {value!r} is not finite; allowed range {allowed}")
+        raise refused("is not finite; allowed range")
     too_low = low is not None and (number <= low if low_open else number < low)
     too_high = high is not None and (number >= high if high_open else number > high)
     if too_low or too_high:
-        raise ParameterError(f"{name} = {value!r} is outside the allowed range {allowed}")
+        raise refused("is outside the allowed range")
     return number
 
 
 def check_int(name: str, value: Any, *, low: int | None = None, high: int | None = None) -> int:
     """Return ``value`` as an int inside ``[low, high]``, or raise ParameterError."""
-    allowed = _interval(low, high, False, False)
+
+    def refused(reason: str) -> ParameterError:
+        return ParameterError(f"{name} = {value!r} {reason} {_interval(low, high, False, False)}")
+
     if isinstance(value, bool) or not isinstance(value, int):
         if not isinstance(value, np.integer):
-            raise ParameterError(f"{name} = {value!r} is not an integer; allowed range {allowed}")
+            raise refused("is not an integer; allowed range")
         value = int(value)
     if (low is not None and value < low) or (high is not None and value > high):
-        raise ParameterError(f"{name} = {value!r} is outside the allowed range {allowed}")
+        raise refused("is outside the allowed range")
     return int(value)
 
 

@@ -32,8 +32,11 @@ def check_point(name: str, value: Any, *, in_square: bool = False) -> np.ndarray
         raise ParameterError(f"{name} = {value!r} is not a real 2-vector") from None
     if point.shape != (2,):
         raise ParameterError(f"{name} = {value!r} has shape {point.shape}, expected (2,)")
-    if not np.all(np.isfinite(point)):
+    # Two Python floats: every robot checks points every step, and numpy's reductions over
+    # two entries cost ten times more.
+    x, y = point.tolist()
+    if not (math.isfinite(x) and math.isfinite(y)):
         raise ParameterError(f"{name} = {value!r} is not finite; allowed range (-inf, inf)^2")
-    if in_square and not np.all((point >= 0.0) & (point <= 1.0)):
+    if in_square and not (0.0 <= x <= 1.0 and 0.0 <= y <= 1.0):
         raise ParameterError(f"{name} = {value!r} is outside the allowed range [0.0, 1.0]^2")
     return point
