@@ -28,6 +28,7 @@ from fodiff_ros.executors import make_executor
 from fodiff_ros.local_bus import LocalBus
 from fodiff_ros.lockstep_node import LockstepNode
 from fodiff_ros.qos import graph_topics
+from fodiff_ros.runner import bound_cleanup, end_cleanup
 from rclpy.context import Context
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
@@ -166,10 +167,14 @@ class _Session:
     def close(self) -> None:
         if self.recorder is not None:
             self.recorder.close()
-        self.executor.shutdown()
-        for node in self.nodes:
-            node.destroy_node()
-        self.context.try_shutdown()
+        bound_cleanup()  # Fast DDS's teardown can hang; then this process ends with code 1
+        try:
+            self.executor.shutdown()
+            for node in self.nodes:
+                node.destroy_node()
+            self.context.try_shutdown()
+        finally:
+            end_cleanup()
 
 
 def run_in_process(

@@ -1,11 +1,13 @@
 """``main()`` of a fodiff node process: init, spin until the node finishes, exit code.
 
 A bad parameter stops the process with exit code 2 and a one-line message naming the
-parameter and its allowed range; Ctrl-C or SIGTERM end it cleanly.
+parameter and its allowed range; Ctrl-C or SIGTERM end it cleanly. The ROS cleanup at the
+end is bounded in time: a process whose cleanup hangs prints where and exits with code 1.
 """
 
 from __future__ import annotations
 
+import faulthandler
 import sys
 import time
 from collections.abc import Callable, Sequence
@@ -18,6 +20,22 @@ from rclpy.executors import ExternalShutdownException
 
 # After finishing, keep serving a moment so the last messages reach their subscribers.
 LINGER_SECONDS = 0.5
+# Longest wall time of the ROS cleanup (executor, node, context). Fast DDS can livelock
+# there: seen here once after a complete run, rmw's destroy_participant spinning at 100% CPU
+# in DomainParticipant::set_listener for minutes, holding the GIL, which kept the process
+# (and the launcher waiting for its exit code) alive. faulthandler's watchdog is a C thread
+# that needs no GIL: it prints where the cleanup hangs and exits with code 1.
+CLEANUP_SECONDS = 10.0
+
+
+def bound_cleanup() -> None:
+    """Arm the watchdog over the ROS cleanup that follows (``end_cleanup`` disarms it)."""
+    faulthandler.dump_traceback_later(CLEANUP_SECONDS, exit=True, file=sys.stderr)
+
+
+def end_cleanup() -> None:
+    """Disarm the watchdog of ``bound_cleanup``."""
+    faulthandler.cancel_dump_traceback_later()
 
 
 def run_node(factory: Callable[[], LockstepNode], args: Sequence[str] | None = None) -> int:
@@ -28,6 +46,7 @@ def run_node(factory: Callable[[], LockstepNode], args: Sequence[str] | None = N
                 node = factory()
             except ParameterError as err:
                 print(f"bad parameter: {err}", file=sys.stderr)
+                bound_cleanup()
                 return EXIT_BAD_PARAMETER
             executor = make_executor()
             executor.add_node(node)
@@ -38,11 +57,14 @@ def run_node(factory: Callable[[], LockstepNode], args: Sequence[str] | None = N
                 while rclpy.ok() and time.monotonic() < linger_until:
                     executor.spin_once(timeout_sec=0.05)
             finally:
+                bound_cleanup()
                 executor.shutdown()
                 node.destroy_node()
             return node.exit_code
     except (KeyboardInterrupt, ExternalShutdownException):
         return EXIT_FAILED
+    finally:
+        end_cleanup()
 
 
 def main_for(factory: Callable[[], LockstepNode]) -> Callable[[], None]:
