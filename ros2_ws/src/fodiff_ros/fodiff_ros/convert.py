@@ -29,14 +29,27 @@ from std_msgs.msg import Header
 FRAME_ID = "map"
 UNITS = ("nodal", "density")
 
+# rosbags' classes of the messages the nodes send (``fodiff_ros.wire`` encodes them)
+_TIME = rosbags_class("builtin_interfaces/msg/Time")
+_HEADER = rosbags_class("std_msgs/msg/Header")
+_POINT = rosbags_class("geometry_msgs/msg/Point")
+_VECTOR3 = rosbags_class("geometry_msgs/msg/Vector3")
+_FIELD_STATE = rosbags_class("fodiff_msgs/msg/FieldState")
+_ACTUATOR_STATE = rosbags_class("fodiff_msgs/msg/ActuatorState")
+_SPRAY_COMMAND = rosbags_class("fodiff_msgs/msg/SprayCommand")
+_COVERAGE_STATE = rosbags_class("fodiff_msgs/msg/CoverageState")
+_ROBOT_CELL = rosbags_class("fodiff_msgs/msg/RobotCell")
+
+
+def _sec_nanosec(step: int, dt_ns: int) -> tuple[int, int]:
+    """Step ``step``'s simulated time ``step * dt`` as (seconds, nanoseconds), exactly."""
+    sec, nanosec = divmod(step * dt_ns, 1_000_000_000)
+    return sec, nanosec
+
 
 def set_time(time: Time, step: int, dt_ns: int) -> None:
-    """Set ``time`` to step ``step``'s simulated time ``step * dt``, in integer nanoseconds.
-
-    Fills the Time every message is built with rather than building a new one: messages
-    are built every step, and each rosidl object costs microseconds.
-    """
-    time.sec, time.nanosec = divmod(step * dt_ns, 1_000_000_000)
+    """Set the rosidl ``time`` (of /clock or a visualisation message) to step ``step``'s time."""
+    time.sec, time.nanosec = _sec_nanosec(step, dt_ns)
 
 
 def stamp(header: Header, step: int, dt_ns: int) -> None:
@@ -73,23 +86,12 @@ def _in_square(x: float, y: float, what: str) -> tuple[float, float]:
 
 def _header(step: int, dt_ns: int) -> Message:
     """The Header of step ``step``'s messages: its simulated time, frame map."""
-    sec, nanosec = divmod(step * dt_ns, 1_000_000_000)
+    sec, nanosec = _sec_nanosec(step, dt_ns)
     return _HEADER(stamp=_TIME(sec=sec, nanosec=nanosec), frame_id=FRAME_ID)
 
 
 def _point(x: float, y: float) -> Message:
     return _POINT(x=x, y=y, z=0.0)
-
-
-_TIME = rosbags_class("builtin_interfaces/msg/Time")
-_HEADER = rosbags_class("std_msgs/msg/Header")
-_POINT = rosbags_class("geometry_msgs/msg/Point")
-_VECTOR3 = rosbags_class("geometry_msgs/msg/Vector3")
-_FIELD_STATE = rosbags_class("fodiff_msgs/msg/FieldState")
-_ACTUATOR_STATE = rosbags_class("fodiff_msgs/msg/ActuatorState")
-_SPRAY_COMMAND = rosbags_class("fodiff_msgs/msg/SprayCommand")
-_COVERAGE_STATE = rosbags_class("fodiff_msgs/msg/CoverageState")
-_ROBOT_CELL = rosbags_class("fodiff_msgs/msg/RobotCell")
 
 
 # --- FieldState ---------------------------------------------------------------------------
