@@ -20,7 +20,6 @@ from rclpy.clock_type import ClockType
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 from rclpy.qos import QoSProfile
-from rclpy.task import Future
 from rclpy.timer import Timer
 
 T = TypeVar("T")
@@ -81,7 +80,6 @@ class LockstepNode(Node):
         self.bus = bus
         self.finished = False
         self.exit_code = EXIT_OK
-        self.done: Future[int] = Future()  # its exit code once finished (an executor waits on it)
         self.rejected: Counter[str] = Counter()
         self.sent: Counter[str] = Counter()  # messages published, by topic
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
@@ -191,7 +189,6 @@ class LockstepNode(Node):
             return
         self.finished = True
         self.exit_code = exit_code
-        self.done.set_result(exit_code)
         if reason:
             log = self.get_logger().info if exit_code == EXIT_OK else self.get_logger().error
             log(reason)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import faulthandler
 import sys
+import time
 from collections.abc import Callable, Sequence
 
 import rclpy
@@ -16,7 +17,6 @@ from fodiff_core.errors import ParameterError
 from fodiff_ros.executors import make_executor
 from fodiff_ros.lockstep_node import EXIT_BAD_PARAMETER, EXIT_FAILED, LockstepNode
 from rclpy.executors import ExternalShutdownException
-from rclpy.task import Future
 
 # After finishing, keep serving a moment so the last messages reach their subscribers.
 LINGER_SECONDS = 0.5
@@ -51,11 +51,11 @@ def run_node(factory: Callable[[], LockstepNode], args: Sequence[str] | None = N
             executor = make_executor()
             executor.add_node(node)
             try:
-                # The executor's own loop, not one spin_once per event from Python: between
-                # processes that per-event round trip cost as much as the messages.
-                executor.spin_until_future_complete(node.done)
-                if rclpy.ok():
-                    executor.spin_until_future_complete(Future(), timeout_sec=LINGER_SECONDS)
+                while rclpy.ok() and not node.finished:
+                    executor.spin_once(timeout_sec=0.1)
+                linger_until = time.monotonic() + LINGER_SECONDS
+                while rclpy.ok() and time.monotonic() < linger_until:
+                    executor.spin_once(timeout_sec=0.05)
             finally:
                 bound_cleanup()
                 executor.shutdown()
