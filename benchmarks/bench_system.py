@@ -2,7 +2,8 @@
 
 "one process" hands snapshots between the nodes on the local bus (the default); "one process,
 DDS" sends them over DDS as between processes, to show what the bus saves. "processes" is one
-process per node.
+process per node, whose threads run under SCHED_BATCH (``fodiff_ros.scheduling``); "processes,
+default scheduling" keeps the system's policy in them, to show what SCHED_BATCH saves.
 
 The layouts run side by side in one run (the machine is shared and noisy: compare the
 ratios, not the absolute numbers). For the ROS layouts the stepping time runs from the
@@ -31,6 +32,7 @@ from fodiff_bringup.launch import Outcome, run_in_process, run_processes
 from fodiff_core import driver
 from fodiff_core.scenario import Scenario, preset
 from fodiff_core.system import FieldSnapshot
+from fodiff_ros.scheduling import DEFAULT, SCHEDULING_ENV
 
 ONE_PROCESS_TARGET = 2.0  # real-time factor
 PROCESSES_TARGET = 1.0
@@ -84,6 +86,26 @@ def on_graph(launcher: Callable[..., Outcome], **options: Any) -> Callable[[Scen
     return timed
 
 
+def with_environment(
+    layout: Callable[[Scenario], Timing], **variables: str
+) -> Callable[[Scenario], Timing]:
+    """``layout`` with ``variables`` set in the environment (its node processes inherit it)."""
+
+    def timed(scenario: Scenario) -> Timing:
+        saved = {name: os.environ.get(name) for name in variables}
+        os.environ.update(variables)
+        try:
+            return layout(scenario)
+        finally:
+            for name, value in saved.items():
+                if value is None:
+                    del os.environ[name]
+                else:
+                    os.environ[name] = value
+
+    return timed
+
+
 # The ROS layouts run as run_system.py runs them: the launcher's monitor listens to
 # field/state only. "full monitor" adds its five other topics (what the bit-identity tests
 # watch), to show what they cost the publishers.
@@ -92,6 +114,9 @@ LAYOUTS: dict[str, Callable[[Scenario], Timing]] = {
     "one process": on_graph(run_in_process, metrics_only=True),
     "one process, DDS": on_graph(run_in_process, intra_process=False, metrics_only=True),
     "processes": on_graph(run_processes, metrics_only=True),
+    "processes, default scheduling": with_environment(
+        on_graph(run_processes, metrics_only=True), **{SCHEDULING_ENV: DEFAULT}
+    ),
     "processes, full monitor": on_graph(run_processes),
 }
 
@@ -120,7 +145,7 @@ def main() -> None:
         f"{arguments.repeat} interleaved runs, ROS domains from {first_domain}, one per run"
     )
     print(
-        f"{'layout':>24}  {'stepping s':>10}  {'steps/s':>8}  {'x real time':>11}  {'total s':>8}"
+        f"{'layout':>29}  {'stepping s':>10}  {'steps/s':>8}  {'x real time':>11}  {'total s':>8}"
     )
     stepping = {}
     for name, timings in runs.items():
@@ -128,7 +153,7 @@ def main() -> None:
         total = statistics.median(timing.total for timing in timings)
         stepping[name] = seconds
         print(
-            f"{name:>24}  {seconds:10.3f}  {scenario.n_steps / seconds:8.0f}  "
+            f"{name:>29}  {seconds:10.3f}  {scenario.n_steps / seconds:8.0f}  "
             f"{duration / seconds:11.2f}  {total:8.2f}"
         )
     base = stepping["headless"]

@@ -1,0 +1,64 @@
+"""A node process runs its threads under Linux's SCHED_BATCH policy: a woken thread waits its turn.
+
+Why: with one process per node on two cores, every lockstep message wakes threads of the
+receiving process (Fast DDS' transport thread, then the executor's), and every reliable write
+wakes the writer's event thread twice (each sample restarts its heartbeat timer). Under the
+default policy each of these wake-ups preempts the thread that is running, usually another
+node's step, which then goes on with cold caches: about 25 involuntary context switches a step
+(measured, 6 s static run). Under SCHED_BATCH (sched(7)) a woken thread does not preempt; it
+runs once the running thread blocks or has used its time slice. The lockstep loses nothing by
+that: a node that has sent its messages waits for the next ones and blocks at once.
+
+``FODIFF_SCHEDULING=default`` keeps the system's policy. Threads under another policy than
+the default one (real-time settings from a Fast DDS profile, for instance) are left alone.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+from pathlib import Path
+
+from fodiff_core.errors import ParameterError
+
+SCHEDULING_ENV = "FODIFF_SCHEDULING"
+BATCH = "batch"
+DEFAULT = "default"
+POLICIES = (BATCH, DEFAULT)
+
+
+def scheduling_choice(environ: Mapping[str, str]) -> str:
+    """The policy ``environ`` asks for (``batch`` when unset).
+
+    Raises:
+        ParameterError: the variable names no known policy.
+    """
+    choice = environ.get(SCHEDULING_ENV, BATCH)
+    if choice not in POLICIES:
+        raise ParameterError(
+            f"{SCHEDULING_ENV} = {choice!r}: allowed values are {', '.join(POLICIES)}"
+        )
+    return choice
+
+
+def apply_scheduling(environ: Mapping[str, str] = os.environ) -> int:
+    """Put this process's threads, and those they start later, under the chosen policy.
+
+    Threads inherit their creator's policy, so this runs before the ROS context exists.
+    Returns how many threads were moved (0 on systems without SCHED_BATCH).
+
+    Raises:
+        ParameterError: ``FODIFF_SCHEDULING`` names no known policy.
+    """
+    if scheduling_choice(environ) == DEFAULT or not hasattr(os, "SCHED_BATCH"):
+        return 0
+    moved = 0
+    for task in Path("/proc/self/task").iterdir():
+        thread_id = int(task.name)
+        try:
+            if os.sched_getscheduler(thread_id) == os.SCHED_OTHER:
+                os.sched_setscheduler(thread_id, os.SCHED_BATCH, os.sched_param(0))
+                moved += 1
+        except OSError:  # the thread ended meanwhile
+            continue
+    return moved

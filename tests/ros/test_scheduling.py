@@ -1,0 +1,117 @@
+"""Node processes run their threads under SCHED_BATCH unless FODIFF_SCHEDULING=default."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import textwrap
+
+import pytest
+from fodiff_core.errors import ParameterError
+from fodiff_ros.scheduling import SCHEDULING_ENV, scheduling_choice
+from fodiff_testing.processes import run_script
+
+pytestmark = [
+    pytest.mark.ros,
+    pytest.mark.skipif(not hasattr(os, "SCHED_BATCH"), reason="Linux scheduling policies"),
+]
+
+# Reports, as JSON, the policy of a thread started before apply_scheduling, of one already
+# under SCHED_IDLE, of the main thread and of a thread started afterwards; how many threads
+# apply_scheduling moved, and how many the process had.
+PROBE = textwrap.dedent(
+    """
+    import json, os, threading
+    from fodiff_ros.scheduling import apply_scheduling
+
+    def policy_of_a_new_thread():
+        seen = []
+        worker = threading.Thread(target=lambda: seen.append(os.sched_getscheduler(0)))
+        worker.start()
+        worker.join(timeout=10.0)
+        return seen[0]
+
+    ready = threading.Barrier(3, timeout=30.0)
+    release = threading.Event()
+    ids = {}
+
+    def park(name, policy):
+        if policy is not None:
+            os.sched_setscheduler(0, policy, os.sched_param(0))
+        ids[name] = threading.get_native_id()
+        ready.wait()
+        release.wait(timeout=30.0)
+
+    threads = [threading.Thread(target=park, args=("earlier", None)),
+               threading.Thread(target=park, args=("idle", os.SCHED_IDLE))]
+    for thread in threads:
+        thread.start()
+    ready.wait()
+    moved = apply_scheduling()
+    report = {name: os.sched_getscheduler(tid) for name, tid in ids.items()}
+    report["main"] = os.sched_getscheduler(0)
+    report["later"] = policy_of_a_new_thread()
+    report["moved"] = moved
+    report["threads"] = len(os.listdir("/proc/self/task"))
+    release.set()
+    for thread in threads:
+        thread.join(timeout=10.0)
+    print(json.dumps(report))
+    """
+)
+
+
+def run_probe(scheduling: str | None) -> dict[str, int]:
+    env = {key: value for key, value in os.environ.items() if key != SCHEDULING_ENV}
+    if scheduling is not None:
+        env[SCHEDULING_ENV] = scheduling
+    completed = subprocess.run(
+        [sys.executable, "-c", PROBE],
+        capture_output=True,
+        text=True,
+        timeout=60.0,
+        env=env,
+        check=False,
+    )
+    assert completed.returncode == 0, completed.stderr
+    report: dict[str, int] = json.loads(completed.stdout)
+    return report
+
+
+@pytest.mark.parametrize("scheduling", [None, "batch"])
+def test_batch_moves_every_default_thread_and_the_threads_started_later(
+    scheduling: str | None,
+) -> None:
+    report = run_probe(scheduling)
+    assert report["main"] == os.SCHED_BATCH
+    assert report["earlier"] == os.SCHED_BATCH
+    assert report["later"] == os.SCHED_BATCH  # inherited from the main thread
+    assert report["idle"] == os.SCHED_IDLE  # another policy than the default stays
+    # every thread there was but "idle" (numpy's BLAS may start threads of its own)
+    assert report["moved"] == report["threads"] - 1
+
+
+def test_default_keeps_the_system_policy() -> None:
+    report = run_probe("default")
+    assert report["main"] == os.SCHED_OTHER
+    assert report["earlier"] == os.SCHED_OTHER
+    assert report["later"] == os.SCHED_OTHER
+    assert report["idle"] == os.SCHED_IDLE
+    assert report["moved"] == 0
+
+
+@pytest.mark.parametrize("value", ["", "BATCH", "fifo"])
+def test_an_unknown_policy_is_refused_naming_the_variable(value: str) -> None:
+    with pytest.raises(ParameterError, match=f"{SCHEDULING_ENV} = '{value}'.*batch, default"):
+        scheduling_choice({SCHEDULING_ENV: value})
+
+
+def test_a_node_process_with_an_unknown_policy_exits_with_code_2(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    monkeypatch.setenv(SCHEDULING_ENV, "fifo")
+    completed = run_script("run_field.py", timeout=60.0)
+    assert completed.returncode == 2, completed.stderr
+    assert f"bad parameter: {SCHEDULING_ENV} = 'fifo'" in completed.stderr
