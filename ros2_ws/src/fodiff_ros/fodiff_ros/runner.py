@@ -4,7 +4,8 @@ A bad parameter stops the process with exit code 2 and a one-line message naming
 parameter and its allowed range; Ctrl-C or SIGTERM end it cleanly. The ROS cleanup at the
 end is bounded in time: a process whose cleanup hangs prints where and exits with code 1.
 The process's threads run under SCHED_BATCH (``fodiff_ros.scheduling``) unless
-``FODIFF_SCHEDULING=default``.
+``FODIFF_SCHEDULING=default``, and its writers take fodiff's Fast DDS profile
+(``fodiff_ros.fastdds``) unless the user names their own.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from collections.abc import Callable, Sequence
 import rclpy
 from fodiff_core.errors import ParameterError
 from fodiff_ros.executors import make_executor
+from fodiff_ros.fastdds import use_fodiff_profile
 from fodiff_ros.lockstep_node import EXIT_BAD_PARAMETER, EXIT_FAILED, LockstepNode
 from fodiff_ros.scheduling import apply_scheduling
 from rclpy.executors import ExternalShutdownException
@@ -43,11 +45,14 @@ def end_cleanup() -> None:
 
 def run_node(factory: Callable[[], LockstepNode], args: Sequence[str] | None = None) -> int:
     """Create the node with ``factory`` and spin it until it finishes; return the exit code."""
+    # Both before the ROS context exists: its threads inherit the policy, and Fast DDS reads
+    # the profile when it creates the participant.
     try:
-        apply_scheduling()  # before the ROS context starts its threads, which inherit it
+        apply_scheduling()
     except ParameterError as err:
         print(f"bad parameter: {err}", file=sys.stderr)
         return EXIT_BAD_PARAMETER
+    use_fodiff_profile()
     try:
         with rclpy.init(args=None if args is None else list(args)):
             try:

@@ -1,0 +1,107 @@
+"""Node processes use fodiff's Fast DDS profile unless the user names one of their own."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import pytest
+from fodiff_ros.fastdds import PROFILE, PROFILES_ENV, WORKING_DIRECTORY_PROFILE, use_fodiff_profile
+
+pytestmark = pytest.mark.ros
+
+# A publisher with a reliable, transient-local KEEP_LAST history (the lockstep's QoS) that
+# writes past its depth, in a process whose Fast DDS reads the profile PROFILES_ENV names.
+PUBLISH = textwrap.dedent(
+    """
+    import rclpy
+    from rclpy.node import Node
+    from fodiff_ros.qos import LOCKSTEP
+    from std_msgs.msg import String
+
+    with rclpy.init():
+        node = Node("profile_probe")
+        publisher = node.create_publisher(String, "profile_probe", LOCKSTEP)
+        for _ in range(LOCKSTEP.depth + 10):
+            publisher.publish(String(data="x"))
+        node.destroy_node()
+    print("published")
+    """
+)
+
+# A node process run by fodiff_ros.runner reports the profile file its Fast DDS reads.
+REPORT_PROFILE = textwrap.dedent(
+    """
+    import os, sys
+    from fodiff_ros import runner
+    from fodiff_ros.lockstep_node import LockstepNode
+
+    class Reporting(LockstepNode):
+        def __init__(self):
+            super().__init__("reporting")
+            print(os.environ.get("FASTDDS_DEFAULT_PROFILES_FILE", "<unset>"), flush=True)
+            self.finish(0)
+
+    sys.exit(runner.run_node(Reporting, []))
+    """
+)
+
+
+def run_python(code: str, env: dict[str, str], cwd: Path | None = None) -> str:
+    completed = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        timeout=60.0,
+        env=env,
+        cwd=cwd,
+        check=False,
+    )
+    assert completed.returncode == 0, completed.stdout + completed.stderr
+    return completed.stdout + completed.stderr
+
+
+def without_profile_variable() -> dict[str, str]:
+    return {key: value for key, value in os.environ.items() if key != PROFILES_ENV}
+
+
+def test_fast_dds_reads_the_profile_without_complaint() -> None:
+    env = without_profile_variable() | {PROFILES_ENV: str(PROFILE)}
+    output = run_python(PUBLISH, env)
+    assert "published" in output
+    assert "Error" not in output  # Fast DDS reports what it cannot parse as XMLPARSER Error
+
+
+def test_a_node_process_names_fodiffs_profile(tmp_path: Path) -> None:
+    output = run_python(REPORT_PROFILE, without_profile_variable(), cwd=tmp_path)
+    # the same file, whichever of the workspace's paths to the package the process took
+    assert Path(output.splitlines()[0]).resolve() == PROFILE.resolve()
+
+
+def test_a_node_process_keeps_the_users_profile(tmp_path: Path) -> None:
+    own = tmp_path / "own.xml"
+    own.write_text(PROFILE.read_text())
+    output = run_python(REPORT_PROFILE, without_profile_variable() | {PROFILES_ENV: str(own)})
+    assert output.splitlines()[0] == str(own)
+
+
+def test_the_users_profile_in_the_working_directory_wins(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    (tmp_path / WORKING_DIRECTORY_PROFILE).write_text(PROFILE.read_text())
+    monkeypatch.chdir(tmp_path)
+    environ: dict[str, str] = {}
+    assert not use_fodiff_profile(environ)
+    assert environ == {}
+
+
+def test_fodiffs_profile_is_named_when_there_is_none(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    environ: dict[str, str] = {}
+    assert use_fodiff_profile(environ)
+    assert environ == {PROFILES_ENV: str(PROFILE)}
