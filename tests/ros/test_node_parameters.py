@@ -10,9 +10,11 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from fodiff_actuator.actuator_node import ActuatorNode
 from fodiff_field.field_node import FieldNode
 from fodiff_testing.processes import SCRIPTS, STATIC_YAML, run_script, stop
 from rcl_interfaces.msg import ParameterType
+from rclpy.parameter import Parameter
 
 pytestmark = pytest.mark.ros
 
@@ -81,3 +83,21 @@ def test_second_actuator_with_the_same_robot_id_stops(tmp_path: Path) -> None:
         assert first.poll() is None  # the first one is not disturbed
     finally:
         stop(first)
+
+
+@pytest.mark.parametrize(("duplicate_check", "offered"), [(60.0, 0), (0.0, 1)])
+def test_an_actuator_offers_its_spray_topic_only_once_it_has_announced(
+    rclpy_context: Any, duplicate_check: float, offered: int
+) -> None:
+    # The field starts stepping once it has found every robot's spray publisher: a robot
+    # still checking for a duplicate id must not have one, or step 0 waits for its state.
+    node = ActuatorNode(
+        context=rclpy_context,
+        parameter_overrides=[Parameter("duplicate_check", value=duplicate_check)],
+    )
+    try:
+        assert node.announced == bool(offered)
+        assert node.count_publishers("actuator_0/state") == 1
+        assert node.count_publishers("actuator_0/spray") == offered
+    finally:
+        node.destroy_node()

@@ -34,6 +34,7 @@ from fodiff_ros.lockstep_node import (
 from fodiff_ros.parameters import declare, declare_scenario, reject_unknown
 from fodiff_ros.qos import LOCKSTEP
 from fodiff_ros.runner import main_for
+from rclpy.publisher import Publisher
 
 ROBOT_ID_SPEC = ParamSpec(
     name="robot_id",
@@ -108,9 +109,8 @@ class ActuatorNode(LockstepNode):
         self.last_step = self.scenario.n_steps
         self.state_topic = f"actuator_{self.robot_id}/state"
         self.state_publisher = self.create_publisher(ActuatorState, self.state_topic, LOCKSTEP)
-        self.spray_publisher = self.create_publisher(
-            SprayCommand, f"actuator_{self.robot_id}/spray", LOCKSTEP
-        )
+        # Created when the robot announces itself, after the duplicate check (see _announce).
+        self.spray_publisher: Publisher[SprayCommand] | None = None
         self.listen(
             CoverageState,
             "coverage/state",
@@ -120,14 +120,23 @@ class ActuatorNode(LockstepNode):
             self.scenario.field.dt,
             self.robot_id,
         )
-        self.announced = False
         self.started = False
         self.watchdog(self._tick, self.timeout)
         if self.duplicate_check == 0:
             self._announce()
 
+    @property
+    def announced(self) -> bool:
+        """Whether the robot has announced itself (ActuatorState(0)) and may spray."""
+        return self.spray_publisher is not None
+
     def _announce(self) -> None:
-        self.announced = True
+        # The field starts stepping once it has discovered every robot's spray publisher. A
+        # robot that had it while still checking for a duplicate id (a second) stalled step 0
+        # until it announced ActuatorState(0), which the coordinator needs.
+        self.spray_publisher = self.create_publisher(
+            SprayCommand, f"actuator_{self.robot_id}/spray", LOCKSTEP
+        )
         self.progressed()
         self._send_state(self.core.state())
 
@@ -135,7 +144,8 @@ class ActuatorNode(LockstepNode):
         self.send(self.state_publisher, snapshot, partial(actuator_state_msg, snapshot, self.dt_ns))
 
     def _on_coverage(self, coverage: CoverageSnapshot) -> None:
-        if not self.announced or self.finished:
+        spray_publisher = self.spray_publisher
+        if spray_publisher is None or self.finished:  # not announced yet, or done
             return
         step = self.core.step
         if coverage.step != step:
@@ -149,7 +159,7 @@ class ActuatorNode(LockstepNode):
             self.finish(EXIT_FAILED, f"the coordinator declared robot {self.robot_id} lost")
             return
         command = self.core.control(step, cell.centroid, cell.mass, cell.mean)
-        self.send(self.spray_publisher, command, partial(spray_command_msg, command, self.dt_ns))
+        self.send(spray_publisher, command, partial(spray_command_msg, command, self.dt_ns))
         self.progressed()
         if step >= self.last_step:
             self.finish(reason=f"run complete at step {step}")
