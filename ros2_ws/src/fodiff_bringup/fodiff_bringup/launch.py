@@ -26,7 +26,7 @@ from fodiff_core.scenario import Scenario, scenario_yaml
 from fodiff_core.system import FieldSnapshot
 from fodiff_ros.executors import make_executor
 from fodiff_ros.local_bus import LocalBus
-from fodiff_ros.lockstep_node import LockstepNode
+from fodiff_ros.lockstep_node import EXIT_INTERRUPTED, LockstepNode
 from fodiff_ros.qos import graph_topics
 from fodiff_ros.runner import bound_cleanup, end_cleanup
 from rclpy.context import Context
@@ -311,6 +311,10 @@ def run_processes(
             field's metrics (all the tables and the summary need), and NaN in the robots'
             positions, centroids and spray rates; the bag, if any, still holds every topic.
             Each topic the monitor listens to costs its publisher a delivery a step.
+
+    Raises:
+        KeyboardInterrupt: Ctrl-C, here or in a node (which then exits with code 130); every
+            node is stopped and the bag closed first.
     """
     started = time.monotonic()
     with tempfile.TemporaryDirectory(prefix="fodiff-") as scratch:
@@ -347,6 +351,10 @@ def run_processes(
                 )
 
             session.spin_until(over, started + wall_timeout)
+            # A terminal's Ctrl-C reaches every process of the group, and a node may exit
+            # before this process's executor has handled its own SIGINT: it is the same Ctrl-C.
+            if any(process.returncode == EXIT_INTERRUPTED for process in processes.values()):
+                raise KeyboardInterrupt
             ended = session.monitor.steps.complete  # else a node failed or time ran out
         except BaseException:
             ended = False  # interrupted: stop the nodes at once

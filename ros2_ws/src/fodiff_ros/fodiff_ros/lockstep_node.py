@@ -65,6 +65,7 @@ WATCHDOG_PERIOD = 0.1
 EXIT_OK = 0
 EXIT_FAILED = 1
 EXIT_BAD_PARAMETER = 2
+EXIT_INTERRUPTED = 130  # Ctrl-C or SIGTERM, as shells report a SIGINT
 
 
 class LockstepNode(Node):

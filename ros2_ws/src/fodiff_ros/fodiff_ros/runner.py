@@ -1,8 +1,9 @@
 """``main()`` of a fodiff node process: init, spin until the node finishes, exit code.
 
 A bad parameter stops the process with exit code 2 and a one-line message naming the
-parameter and its allowed range; Ctrl-C or SIGTERM end it cleanly. The ROS cleanup at the
-end is bounded in time: a process whose cleanup hangs prints where and exits with code 1.
+parameter and its allowed range; Ctrl-C or SIGTERM end it cleanly with exit code 130. The ROS
+cleanup at the end is bounded in time: a process whose cleanup hangs prints where and exits
+with code 1.
 The process's threads run under SCHED_BATCH (``fodiff_ros.scheduling``) unless
 ``FODIFF_SCHEDULING=default``, and its writers take fodiff's Fast DDS profile
 (``fodiff_ros.fastdds``) unless the user names their own.
@@ -19,7 +20,7 @@ import rclpy
 from fodiff_core.errors import ParameterError
 from fodiff_ros.executors import make_executor
 from fodiff_ros.fastdds import use_fodiff_profile
-from fodiff_ros.lockstep_node import EXIT_BAD_PARAMETER, EXIT_FAILED, LockstepNode
+from fodiff_ros.lockstep_node import EXIT_BAD_PARAMETER, EXIT_INTERRUPTED, LockstepNode
 from fodiff_ros.scheduling import apply_scheduling
 from rclpy.executors import ExternalShutdownException
 
@@ -69,13 +70,19 @@ def run_node(factory: Callable[[], LockstepNode], args: Sequence[str] | None = N
                 linger_until = time.monotonic() + LINGER_SECONDS
                 while rclpy.ok() and time.monotonic() < linger_until:
                     executor.spin_once(timeout_sec=0.05)
+            except Exception:
+                # A callback that publishes while Ctrl-C shuts the context down under it
+                # raises (seen: "publisher's context is invalid"): that is the interruption.
+                if rclpy.ok():
+                    raise
+                return EXIT_INTERRUPTED
             finally:
                 bound_cleanup()
                 executor.shutdown()
                 node.destroy_node()
             return node.exit_code
     except (KeyboardInterrupt, ExternalShutdownException):
-        return EXIT_FAILED
+        return EXIT_INTERRUPTED
     finally:
         end_cleanup()
 
