@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 from fodiff_bringup.bag import messages, read_run
-from fodiff_testing.processes import SCRIPTS, interrupt, run_script
+from fodiff_testing.processes import SCRIPTS, run_script
 from fodiff_testing.runs import SHORT_DURATION, assert_identical, headless, short
 
 pytestmark = pytest.mark.ros
@@ -107,13 +107,13 @@ def test_ctrl_c_stops_every_node_and_keeps_the_bag_whole(tmp_path: Path, layout:
         for line in process.stderr:  # wait until a second of simulated time has passed
             if line.startswith("t =   1.000") or time.monotonic() > deadline:
                 break
-        resent = interrupt(process, group=True)
+        os.killpg(process.pid, signal.SIGINT)
         _, errors = process.communicate(timeout=60.0)
     finally:
         if process.poll() is None:
             os.killpg(process.pid, signal.SIGKILL)
             process.wait(timeout=10.0)
-    assert process.returncode == 130, f"{resent}\n{errors}"
+    assert process.returncode == 130, errors
     assert "interrupted" in errors
     assert _group_members(process.pid) == []  # no node left behind
     assert (bag / "metadata.yaml").is_file()

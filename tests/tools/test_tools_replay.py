@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import signal
 import subprocess
 import sys
 from functools import partial
@@ -12,7 +13,7 @@ from fodiff_bringup.bag import messages
 from fodiff_bringup.replay import OTHER_TOPICS, replay, topic_qos
 from fodiff_msgs.msg import CoverageState, FieldState
 from fodiff_ros.qos import LOCKSTEP, with_depth
-from fodiff_testing.processes import SCRIPTS, interrupt, stop
+from fodiff_testing.processes import SCRIPTS, stop
 from fodiff_testing.waiting import spin_until
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
@@ -139,12 +140,12 @@ def test_replay_stops_cleanly_on_ctrl_c(recorded: Recorded, rclpy_context: Any) 
     )
     try:
         assert spin_until(executor, lambda: bool(fields), timeout=PROCESS_TIMEOUT)
-        resent = interrupt(player)
+        player.send_signal(signal.SIGINT)
         _, stderr = player.communicate(timeout=PROCESS_TIMEOUT)
     finally:
         stop(player, timeout=PROCESS_TIMEOUT)
         executor.shutdown()
         node.destroy_node()
-    assert player.returncode == 130, f"{resent}\n{stderr}"
+    assert player.returncode == 130
     assert "replay: interrupted" in stderr
     assert "Traceback" not in stderr
