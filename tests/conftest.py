@@ -8,7 +8,9 @@ from __future__ import annotations
 
 import itertools
 import os
+import signal
 from collections.abc import Iterator
+from pathlib import Path
 from typing import Any
 
 import pytest
@@ -23,6 +25,27 @@ _domain_counter = itertools.count((os.getpid() * 37) % _DOMAIN_RANGE)
 def next_domain_id() -> int:
     """A domain id not used by an earlier test of this run."""
     return 10 + next(_domain_counter) % _DOMAIN_RANGE
+
+
+def _sigint_ignored() -> bool:
+    """Whether this process ignores SIGINT (Linux: the SigIgn mask of /proc/self/status)."""
+    for line in Path("/proc/self/status").read_text().splitlines():
+        if line.startswith("SigIgn:"):
+            return bool(int(line.split()[1], 16) & (1 << (signal.SIGINT - 1)))
+    return False
+
+
+@pytest.fixture(autouse=True)
+def sigint_for_children() -> None:
+    """Start every test's child processes with SIGINT at its default, as a terminal would.
+
+    A test run started in the background of a non-interactive shell (``scripts/test.sh &``)
+    ignores SIGINT (POSIX), and its children inherit that: the Ctrl-C tests' processes then
+    never stopped. rclpy, uninstalling its handler, may put the ignoring back, so this is
+    checked before every test.
+    """
+    if Path("/proc/self/status").is_file() and _sigint_ignored():
+        signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
 @pytest.fixture(autouse=True)
