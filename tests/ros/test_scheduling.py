@@ -20,7 +20,7 @@ pytestmark = [
 
 # Reports, as JSON, the policy of a thread started before apply_scheduling, of one already
 # under SCHED_IDLE, of the main thread and of a thread started afterwards; how many threads
-# apply_scheduling moved, and how many the process had.
+# apply_scheduling moved, and the policies of all threads but the SCHED_IDLE one right after.
 PROBE = textwrap.dedent(
     """
     import json, os, threading
@@ -50,11 +50,18 @@ PROBE = textwrap.dedent(
         thread.start()
     ready.wait()
     moved = apply_scheduling()
+    others = set()
+    for task in os.listdir("/proc/self/task"):
+        if int(task) != ids["idle"]:
+            try:
+                others.add(os.sched_getscheduler(int(task)))
+            except OSError:  # a thread that ended meanwhile
+                pass
     report = {name: os.sched_getscheduler(tid) for name, tid in ids.items()}
     report["main"] = os.sched_getscheduler(0)
     report["later"] = policy_of_a_new_thread()
     report["moved"] = moved
-    report["threads"] = len(os.listdir("/proc/self/task"))
+    report["others"] = sorted(others)
     release.set()
     for thread in threads:
         thread.join(timeout=10.0)
@@ -89,8 +96,9 @@ def test_batch_moves_every_default_thread_and_the_threads_started_later(
     assert report["earlier"] == os.SCHED_BATCH
     assert report["later"] == os.SCHED_BATCH  # inherited from the main thread
     assert report["idle"] == os.SCHED_IDLE  # another policy than the default stays
-    # every thread there was but "idle" (numpy's BLAS may start threads of its own)
-    assert report["moved"] == report["threads"] - 1
+    # every thread but "idle", numpy's BLAS threads too, is under SCHED_BATCH now
+    assert report["others"] == [os.SCHED_BATCH]
+    assert report["moved"] >= 2
 
 
 def test_default_keeps_the_system_policy() -> None:
@@ -100,6 +108,7 @@ def test_default_keeps_the_system_policy() -> None:
     assert report["later"] == os.SCHED_OTHER
     assert report["idle"] == os.SCHED_IDLE
     assert report["moved"] == 0
+    assert report["others"] == [os.SCHED_OTHER]
 
 
 @pytest.mark.parametrize("value", ["", "BATCH", "fifo"])
