@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import os
-import subprocess
-import sys
 import textwrap
 from pathlib import Path
 
 import pytest
 from fodiff_ros.fastdds import PROFILE, PROFILES_ENV, WORKING_DIRECTORY_PROFILE, use_fodiff_profile
+from fodiff_testing.processes import run_python
 
 pytestmark = pytest.mark.ros
 
@@ -50,16 +49,8 @@ REPORT_PROFILE = textwrap.dedent(
 )
 
 
-def run_python(code: str, env: dict[str, str], cwd: Path | None = None) -> str:
-    completed = subprocess.run(
-        [sys.executable, "-c", code],
-        capture_output=True,
-        text=True,
-        timeout=60.0,
-        env=env,
-        cwd=cwd,
-        check=False,
-    )
+def output_of(code: str, env: dict[str, str], cwd: Path | None = None) -> str:
+    completed = run_python(code, env=env, cwd=cwd)
     assert completed.returncode == 0, completed.stdout + completed.stderr
     return completed.stdout + completed.stderr
 
@@ -70,13 +61,13 @@ def without_profile_variable() -> dict[str, str]:
 
 def test_fast_dds_reads_the_profile_without_complaint() -> None:
     env = without_profile_variable() | {PROFILES_ENV: str(PROFILE)}
-    output = run_python(PUBLISH, env)
+    output = output_of(PUBLISH, env)
     assert "published" in output
     assert "Error" not in output  # Fast DDS reports what it cannot parse as XMLPARSER Error
 
 
 def test_a_node_process_names_fodiffs_profile(tmp_path: Path) -> None:
-    output = run_python(REPORT_PROFILE, without_profile_variable(), cwd=tmp_path)
+    output = output_of(REPORT_PROFILE, without_profile_variable(), cwd=tmp_path)
     # the same file, whichever of the workspace's paths to the package the process took
     assert Path(output.splitlines()[0]).resolve() == PROFILE.resolve()
 
@@ -84,7 +75,7 @@ def test_a_node_process_names_fodiffs_profile(tmp_path: Path) -> None:
 def test_a_node_process_keeps_the_users_profile(tmp_path: Path) -> None:
     own = tmp_path / "own.xml"
     own.write_text(PROFILE.read_text())
-    output = run_python(REPORT_PROFILE, without_profile_variable() | {PROFILES_ENV: str(own)})
+    output = output_of(REPORT_PROFILE, without_profile_variable() | {PROFILES_ENV: str(own)})
     assert output.splitlines()[0] == str(own)
 
 

@@ -8,6 +8,7 @@ from typing import Any
 
 import pytest
 from fodiff_bringup.launch import run_processes
+from fodiff_testing.processes import process_table
 from fodiff_testing.runs import assert_identical, headless, short
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
@@ -18,16 +19,17 @@ ACTUATORS = [f"actuator_{i}" for i in range(4)]
 def node_thread_policies() -> dict[str, set[int]]:
     """The scheduling policies of the threads of this process's node processes, by script."""
     policies: dict[str, set[int]] = {}
-    for entry in Path("/proc").iterdir():
-        try:
-            parent = int((entry / "stat").read_text().rpartition(")")[2].split()[1])
-            command = (entry / "cmdline").read_bytes().split(b"\0")
-        except (OSError, ValueError):
-            continue  # not a process, or one that ended meanwhile
-        scripts = [Path(part.decode()).name for part in command if part.endswith(b".py")]
-        if parent != os.getpid() or not scripts or not scripts[0].startswith("run_"):
+    for pid, fields in process_table():
+        if int(fields[1]) != os.getpid():
             continue
-        for task in (entry / "task").iterdir():
+        try:
+            command = Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")
+        except OSError:
+            continue  # ended meanwhile
+        scripts = [Path(part.decode()).name for part in command if part.endswith(b".py")]
+        if not scripts or not scripts[0].startswith("run_"):
+            continue
+        for task in Path(f"/proc/{pid}/task").iterdir():
             try:
                 policies.setdefault(scripts[0], set()).add(os.sched_getscheduler(int(task.name)))
             except OSError:

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 from fodiff_bringup.bag import messages, read_run
-from fodiff_testing.processes import SCRIPTS, run_script
+from fodiff_testing.processes import SCRIPTS, process_table, run_script
 from fodiff_testing.runs import SHORT_DURATION, assert_identical, headless, short
 
 pytestmark = pytest.mark.ros
@@ -76,16 +76,7 @@ def test_a_source_leaving_the_square_is_refused_before_anything_starts(tmp_path:
 
 
 def _group_members(group: int) -> list[int]:
-    members = []
-    for entry in Path("/proc").iterdir():
-        if entry.name.isdigit():
-            try:
-                fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
-            except OSError:
-                continue
-            if int(fields[2]) == group and fields[0] != "Z":
-                members.append(int(entry.name))
-    return members
+    return [pid for pid, fields in process_table() if int(fields[2]) == group and fields[0] != "Z"]
 
 
 @pytest.mark.slow

@@ -11,7 +11,7 @@ from typing import Any
 
 import pytest
 from fodiff_ros.lockstep_node import EXIT_INTERRUPTED
-from fodiff_testing.processes import SCRIPTS, STATIC_YAML, stop
+from fodiff_testing.processes import SCRIPTS, STATIC_YAML, run_python, stop
 from fodiff_testing.waiting import spin_until
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
@@ -41,14 +41,7 @@ HANGING_NODE = textwrap.dedent(
 
 
 def test_a_cleanup_that_hangs_holding_the_gil_ends_the_process_with_code_1() -> None:
-    completed = subprocess.run(
-        [sys.executable, "-c", HANGING_NODE],
-        capture_output=True,
-        text=True,
-        timeout=60.0,
-        env=dict(os.environ),
-        check=False,
-    )
+    completed = run_python(HANGING_NODE)
     assert completed.returncode == 1, completed.stderr
     assert "Timeout (0:00:00.500000)!" in completed.stderr
     assert "in destroy_node" in completed.stderr  # where it hung
@@ -79,14 +72,7 @@ SHUT_DOWN_UNDER_A_CALLBACK = textwrap.dedent(
 
 
 def test_a_callback_failing_because_ctrl_c_shut_the_context_down_ends_with_code_130() -> None:
-    completed = subprocess.run(
-        [sys.executable, "-c", SHUT_DOWN_UNDER_A_CALLBACK],
-        capture_output=True,
-        text=True,
-        timeout=60.0,
-        env=dict(os.environ),
-        check=False,
-    )
+    completed = run_python(SHUT_DOWN_UNDER_A_CALLBACK)
     assert completed.returncode == EXIT_INTERRUPTED, completed.stderr
     assert "Exception in 'timers' callback" in completed.stderr  # the callback did fail
 

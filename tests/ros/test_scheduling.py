@@ -4,14 +4,12 @@ from __future__ import annotations
 
 import json
 import os
-import subprocess
-import sys
 import textwrap
 
 import pytest
 from fodiff_core.errors import ParameterError
 from fodiff_ros.scheduling import SCHEDULING_ENV, scheduling_choice
-from fodiff_testing.processes import run_script
+from fodiff_testing.processes import run_python, run_script
 
 pytestmark = [
     pytest.mark.ros,
@@ -74,14 +72,7 @@ def run_probe(scheduling: str | None) -> dict[str, int]:
     env = {key: value for key, value in os.environ.items() if key != SCHEDULING_ENV}
     if scheduling is not None:
         env[SCHEDULING_ENV] = scheduling
-    completed = subprocess.run(
-        [sys.executable, "-c", PROBE],
-        capture_output=True,
-        text=True,
-        timeout=60.0,
-        env=env,
-        check=False,
-    )
+    completed = run_python(PROBE, env=env)
     assert completed.returncode == 0, completed.stderr
     report: dict[str, int] = json.loads(completed.stdout)
     return report
