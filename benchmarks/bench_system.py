@@ -27,6 +27,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
+from unittest import mock
 
 from fodiff_bringup.launch import Outcome, run_in_process, run_processes
 from fodiff_core import driver
@@ -92,16 +93,8 @@ def with_environment(
     """``layout`` with ``variables`` set in the environment (its node processes inherit it)."""
 
     def timed(scenario: Scenario) -> Timing:
-        saved = {name: os.environ.get(name) for name in variables}
-        os.environ.update(variables)
-        try:
+        with mock.patch.dict(os.environ, variables):
             return layout(scenario)
-        finally:
-            for name, value in saved.items():
-                if value is None:
-                    del os.environ[name]
-                else:
-                    os.environ[name] = value
 
     return timed
 
