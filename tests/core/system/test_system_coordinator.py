@@ -121,3 +121,31 @@ def test_update_for_the_wrong_step_or_without_robots_is_refused():
         coordinator.update(1, _density(0), _positions(0))
     with pytest.raises(StepOrderError, match="no live robot"):
         coordinator.update(0, _density(0), {})
+
+
+def test_partition_ahead_of_the_sensors_gives_the_snapshots_of_update():
+    scenario = Scenario()
+    updated, split = CoordinatorStep(scenario), CoordinatorStep(scenario)
+    for k in range(320):  # across the refreshes at k = 250 and 300
+        partition = split.partition(k, _positions(k))  # before the step's phi is known
+        assert partition.ids == (0, 1, 2, 3)
+        assert not partition.polygons[0].flags.writeable
+        a, b = updated.update(k, _density(k), _positions(k)), split.cover(partition, _density(k))
+        assert (a.step, a.refreshed) == (b.step, b.refreshed)
+        for cell_a, cell_b in zip(a.cells, b.cells, strict=True):
+            assert (cell_a.centroid, cell_a.mass, cell_a.mean) == (
+                cell_b.centroid,
+                cell_b.mass,
+                cell_b.mean,
+            )
+            np.testing.assert_array_equal(cell_a.polygon, cell_b.polygon)
+
+
+def test_a_partition_of_another_step_is_refused():
+    coordinator = CoordinatorStep(Scenario())
+    with pytest.raises(StepOrderError, match="coverage update for step 1; expected step 0"):
+        coordinator.partition(1, _positions(1))
+    stale = coordinator.partition(0, _positions(0))
+    coordinator.cover(stale, _density(0))
+    with pytest.raises(StepOrderError, match="coverage update for step 0; expected step 1"):
+        coordinator.cover(stale, _density(0))

@@ -8,6 +8,7 @@ import pytest
 from fodiff_core.errors import ParameterError, StepOrderError
 from fodiff_core.scenario import PRESETS, Scenario
 from fodiff_core.system import ActuatorStep, FieldStep, SprayCommandData
+from fodiff_core.system.builders import point_sources
 
 
 def _advance(field, steps, commands=()):
@@ -107,3 +108,22 @@ def test_actuator_refuses_calls_out_of_order():
 def test_actuator_id_must_name_a_robot_of_the_scenario():
     with pytest.raises(ParameterError, match=r"robot_id = 4 is outside the allowed range \[0, 3\]"):
         ActuatorStep(Scenario(), 4)
+
+
+
+def test_field_settles_nothing_after_its_last_step_when_the_source_leaves_next():
+    moving = PRESETS["moving"]
+    scenario = dataclasses.replace(  # a fast circle that dips below y = 0
+        moving, source=dataclasses.replace(moving.source, cx=0.5, cy=0.2, radius=0.3, period=0.4)
+    )
+    path = point_sources(scenario)[0].path
+    dt = scenario.field.dt
+    last = next(k for k in range(1000) if path.position((k + 1) * dt)[1] < 0.0)
+    field = FieldStep(scenario, n_steps=last)
+    _advance(field, last - 1)
+    field.settle()  # prepares step `last`, the source still inside
+    field.advance([])
+    assert field.step == last
+    field.settle()  # nothing to prepare: the run ends here
+    with pytest.raises(ParameterError, match="leaves the unit square"):
+        FieldStep(scenario, n_steps=last + 1)

@@ -1,10 +1,11 @@
 """The coordinator node: partitions the sensors among the robots (sections 3.2, 4.1, 4.5).
 
-Once it holds FieldState(k) and ActuatorState(k) of every live robot, it computes the cells
-of the robots' positions at t_k, their masses and mean concentrations, refreshes the Lloyd
-centroids on coverage steps, and publishes CoverageState(k), plus a MarkerArray every
-``cvt_period``. A robot whose ActuatorState(k) does not come within ``lockstep.timeout`` is
-declared lost. The numerics are fodiff_core's CoordinatorStep; this node only translates.
+Once it holds ActuatorState(k) of every live robot, it computes the cells of the robots'
+positions at t_k (as a rule while the field still computes phi at t_k); once it also holds
+FieldState(k), their masses and mean concentrations. It refreshes the Lloyd centroids on
+coverage steps, and publishes CoverageState(k), plus a MarkerArray every ``cvt_period``.
+A robot whose ActuatorState(k) does not come within ``lockstep.timeout`` is declared lost.
+The numerics are fodiff_core's CoordinatorStep; this node only translates.
 """
 
 from __future__ import annotations
@@ -12,7 +13,8 @@ from __future__ import annotations
 from functools import partial
 from typing import Any
 
-from fodiff_core.system import ActuatorSnapshot, CoordinatorStep, FieldSnapshot
+from fodiff_core.system import ActuatorSnapshot, CoordinatorStep, FieldSnapshot, Partition
+from fodiff_core.system.snapshots import Point
 from fodiff_msgs.msg import ActuatorState, CoverageState, FieldState
 from fodiff_ros.convert import (
     actuator_snapshot,
@@ -55,6 +57,7 @@ class CoordinatorNode(LockstepNode):
         self.live = set(range(self.scenario.robots.count))
         self.fields: dict[int, FieldSnapshot] = {}
         self.positions: dict[int, dict[int, ActuatorSnapshot]] = {}
+        self.partition: Partition | None = None  # of the current step, once its states are in
         self.started = False
 
         self.coverage_publisher = self.create_publisher(CoverageState, "coverage/state", LOCKSTEP)
@@ -98,17 +101,25 @@ class CoordinatorNode(LockstepNode):
     def _compute_ready(self) -> None:
         while not self.finished:
             step = self.core.step
-            field = self.fields.get(step)
             positions = self.positions.get(step, {})
-            if field is None or not self.live.issubset(positions):
+            if not self.live.issubset(positions):
                 return
-            self._compute(step, field, positions)
+            live_positions = {i: positions[i].position for i in sorted(self.live)}
+            partition = self.partition
+            ids = tuple(live_positions)
+            if partition is None or (partition.step, partition.ids) != (step, ids):
+                # As a rule before FieldState(k) arrives: the field is still computing it.
+                partition = self.partition = self.core.partition(step, live_positions)
+            field = self.fields.get(step)
+            if field is None:
+                return
+            self._compute(partition, field, live_positions)
 
     def _compute(
-        self, step: int, field: FieldSnapshot, positions: dict[int, ActuatorSnapshot]
+        self, partition: Partition, field: FieldSnapshot, live_positions: dict[int, Point]
     ) -> None:
-        live_positions = {i: positions[i].position for i in sorted(self.live)}
-        snapshot = self.core.update(step, field.sensors, live_positions)
+        step = partition.step
+        snapshot = self.core.cover(partition, field.sensors)
         self.send(
             self.coverage_publisher, snapshot, partial(coverage_state_msg, snapshot, self.dt_ns)
         )
@@ -119,6 +130,7 @@ class CoordinatorNode(LockstepNode):
             )
         del self.fields[step]
         self.positions.pop(step, None)
+        self.partition = None
         self.progressed()
         if step >= self.last_step:
             self.finish(reason=f"run complete at step {step}")

@@ -165,6 +165,7 @@ class FieldNode(LockstepNode):
             self.publish_watched(self.image_publisher, partial(field_image, snapshot, self.dt_ns))
         self.phase = Phase.WAITING
         self.progressed()
+        self.core.settle()  # while the coordinator works on this state: off the critical path
         self._advance_if_complete()
 
     def _on_spray(self, command: SprayCommandData) -> None:

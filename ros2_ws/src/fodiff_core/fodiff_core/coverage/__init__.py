@@ -8,6 +8,7 @@ square; ``lloyd`` runs Lloyd's method on a static density (Fig. 1a).
 """
 
 from fodiff_core.coverage.layout import (
+    Assignment,
     CellStats,
     SensorLayout,
     cell_stats,
@@ -18,6 +19,7 @@ from fodiff_core.coverage.lloyd import LloydResult, lloyd
 from fodiff_core.coverage.polygons import cell_polygons
 
 __all__ = [
+    "Assignment",
     "CellStats",
     "LloydResult",
     "SensorLayout",

@@ -59,11 +59,27 @@ class CellStats:
             _frozen(array)
 
 
+@dataclass(frozen=True, eq=False)
+class Assignment:
+    """The nearest robot of every sensor (eq. 11) for one set of robot positions.
+
+    Attributes:
+        robots: ``(m, 2)`` the robot positions.
+        labels: ``(n,)`` index of each sensor's nearest robot, ties to the lowest index.
+        distance2: ``(n,)`` squared distance of each sensor to that robot.
+    """
+
+    robots: FloatArray
+    labels: IntArray
+    distance2: FloatArray
+
+
 class SensorLayout:
     """Sensor points in the unit square with their areas, validated and laid out once.
 
-    The coordinator builds one layout per run and calls ``cell_stats`` every step; the
-    module-level functions build a throw-away layout per call.
+    The coordinator builds one layout per run and calls ``assign`` and ``stats`` every step
+    (``cell_stats`` does both); the module-level functions build a throw-away layout per
+    call.
 
     Args:
         points: ``(n, 2)`` sensor positions in [0, 1]^2 (e.g. ``Grid.sensor_positions()``).
@@ -109,25 +125,37 @@ class SensorLayout:
         phi = as_values("density", density, self._x.shape[0])
         return np.maximum(phi, 0.0) * self._area
 
-    def cell_stats(
-        self, density: npt.ArrayLike, robots: npt.ArrayLike, sensing_radius: npt.ArrayLike
+    def assign(self, robots: npt.ArrayLike) -> Assignment:
+        """Each sensor's nearest robot (eq. 11): what ``stats`` needs besides the density."""
+        positions = as_positions("robots", robots)
+        labels, distance2 = cells.nearest(self._x, self._y, positions)
+        return Assignment(robots=positions, labels=labels, distance2=distance2)
+
+    def stats(
+        self, density: npt.ArrayLike, assignment: Assignment, sensing_radius: npt.ArrayLike
     ) -> CellStats:
-        """Mass, centroid and disc mean of each robot's cell.
+        """Mass, centroid and disc mean of each cell of ``assignment`` (from ``assign``).
 
         Args:
             density: Concentration phi at the sensors, ``n`` values in points order
                 (any shape, read row-major).
-            robots: ``(m, 2)`` robot positions.
+            assignment: The sensors' nearest robots.
             sensing_radius: r_i of section 4.5, a scalar or ``(m,)``, each >= 0.
         """
         phi = as_values("density", density, self._x.shape[0])
-        positions = as_positions("robots", robots)
+        positions = assignment.robots
         radius = as_nonnegative("sensing_radius", sensing_radius, positions.shape[0])
-        labels, distance2 = cells.nearest(self._x, self._y, positions)
+        labels = assignment.labels
         weights = np.maximum(phi, 0.0) * self._area
         mass, centroid = cells.mass_and_centroid(weights, self._x, self._y, labels, positions)
-        mean = cells.disc_means(phi, labels, distance2, radius * radius)
+        mean = cells.disc_means(phi, labels, assignment.distance2, radius * radius)
         return CellStats(mass=mass, centroid=centroid, mean=mean)
+
+    def cell_stats(
+        self, density: npt.ArrayLike, robots: npt.ArrayLike, sensing_radius: npt.ArrayLike
+    ) -> CellStats:
+        """Mass, centroid and disc mean of each robot's cell: ``stats`` of ``assign(robots)``."""
+        return self.stats(density, self.assign(robots), sensing_radius)
 
     def coverage_cost(self, density: npt.ArrayLike, robots: npt.ArrayLike) -> float:
         """H of eq. (15): sum over cells of rho * |p - l_i|^2 * area."""

@@ -106,6 +106,10 @@ class FieldSolver:
         # the symmetric pattern suits the minimum-degree ordering of A^T + A
         self._solve = splu(sp.csc_matrix(system), permc_spec="MMD_AT_PLUS_A").solve
         self._constant = model.k * terms.robin_const[self._free] + rows[:, fixed] @ phi[fixed]
+        # settle(): the last solved phi, not yet in the L1 history, and the next step's
+        # spray-free inputs (history term, point sources).
+        self._uncommitted: FloatArray | None = None
+        self._prepared: tuple[FloatArray, FloatArray] | None = None
 
     @property
     def t(self) -> float:
@@ -139,9 +143,8 @@ class FieldSolver:
             ParameterError: A spray that is not a Spray, a bad forcing array, or a moving
                 source that has left the unit square.
         """
-        dt = self.model.dt
-        t_next = (self.step + 1) * dt
-        inflow = self._source_inflow(t_next)
+        memory, prepared_inflow = self._next_inputs()
+        inflow = prepared_inflow.copy()  # the prepared inputs stay whole if this step fails
         for number, spray in enumerate(sprays):
             if not isinstance(spray, Spray):
                 raise ParameterError(f"sprays[{number}] = {spray!r} is not one of Spray")
@@ -151,14 +154,41 @@ class FieldSolver:
         if forcing is not None:
             inflow += self._weights * _node_array("forcing", forcing, self._shape).ravel()
 
-        rhs = self._free_weights * self._derivative.memory() + inflow[self._free]
-        phi = self._solve(rhs + self._constant)
+        phi = self._solve(memory + inflow[self._free] + self._constant)
         if self.model.clip_negative:
             self._wasted -= float(np.dot(self._free_weights, np.minimum(phi, 0.0)))
             np.maximum(phi, 0.0, out=phi)
         self._phi[self._free] = phi
-        self._derivative.update(phi)
+        self._uncommitted = phi
+        self._prepared = None
         self.step += 1
+
+    def settle(self) -> None:
+        """Do now the part of the next ``advance`` that needs no spray.
+
+        That is: commit the last solved phi to the L1 history, and compute the next step's
+        history term and point sources. ``advance`` does whatever is left, so calling this
+        is optional and changes no number. The field node calls it right after publishing
+        the field, while the coordinator works: that takes it off the lockstep's critical
+        path (the last spray command in, the next field state out).
+
+        Raises:
+            ParameterError: A moving source that has left the unit square by ``t_{k+1}``.
+        """
+        self._next_inputs()
+
+    def _next_inputs(self) -> tuple[FloatArray, FloatArray]:
+        """The next step's weighted history term (free nodes) and point-source inflow."""
+        if self._prepared is None:
+            if self._uncommitted is not None:
+                self._derivative.update(self._uncommitted)
+                self._uncommitted = None
+            t_next = (self.step + 1) * self.model.dt
+            self._prepared = (
+                self._free_weights * self._derivative.memory(),
+                self._source_inflow(t_next),
+            )
+        return self._prepared
 
     def _source_inflow(self, t: float) -> FloatArray:
         """Amount per unit time the point sources inject into each node at ``t`` (eq. 30)."""

@@ -15,7 +15,7 @@ from fodiff_core.system.builders import (
     robot_params,
     sensor_area,
 )
-from fodiff_core.system.coordinator_step import CoordinatorStep
+from fodiff_core.system.coordinator_step import CoordinatorStep, Partition
 from fodiff_core.system.field_step import FieldStep
 from fodiff_core.system.snapshots import (
     ActuatorSnapshot,
@@ -35,6 +35,7 @@ __all__ = [
     "CoverageSnapshot",
     "FieldSnapshot",
     "FieldStep",
+    "Partition",
     "SprayCommandData",
     "check_sources_in_square",
     "field_model",

@@ -3,16 +3,41 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
 
-from fodiff_core.coverage import SensorLayout, cell_polygons
+from fodiff_core.coverage import Assignment, SensorLayout, cell_polygons
 from fodiff_core.errors import StepOrderError
 from fodiff_core.pde import Grid
 from fodiff_core.scenario import Scenario
 from fodiff_core.system.builders import sensor_area
-from fodiff_core.system.snapshots import CellReport, CoverageSnapshot, Point, frozen_array, point
+from fodiff_core.system.snapshots import (
+    CellReport,
+    CoverageSnapshot,
+    FloatArray,
+    Point,
+    frozen_array,
+    point,
+)
+
+
+@dataclass(frozen=True, eq=False)
+class Partition:
+    """Step k's cells of the live robots (eq. 11), before phi at ``t_k`` is known.
+
+    Attributes:
+        step: k.
+        ids: The live robots' ids, increasing.
+        assignment: Each sensor's nearest robot; ``assignment.robots`` in ``ids`` order.
+        polygons: Each robot's cell clipped to the unit square, in ``ids`` order.
+    """
+
+    step: int
+    ids: tuple[int, ...]
+    assignment: Assignment
+    polygons: tuple[FloatArray, ...]
 
 
 class CoordinatorStep:
@@ -39,27 +64,50 @@ class CoordinatorStep:
         """The step the next ``update`` must be for."""
         return self._step
 
-    def update(
-        self, step: int, sensors: npt.ArrayLike, positions: Mapping[int, npt.ArrayLike]
-    ) -> CoverageSnapshot:
-        """Partition at ``t_k`` and report every live robot's cell.
+    def partition(self, step: int, positions: Mapping[int, npt.ArrayLike]) -> Partition:
+        """Split the square among the live robots' positions at ``t_k`` (eq. 11).
+
+        It needs no phi: the coordinator node computes it as soon as the robots' states of
+        step k are in, while the field still computes phi at ``t_k``, and ``cover`` then
+        only weighs the sensors.
 
         Args:
-            step: k; must follow the previous call's step.
-            sensors: phi at the sensors, flat row-major (FieldState.concentration).
-            positions: Position at ``t_k`` of each live robot, by id; a robot missing here
-                is dropped (lost) and its held centroid forgotten.
+            step: k; must be the step the next ``cover`` is for.
+            positions: Position at ``t_k`` of each live robot, by id.
 
         Raises:
             StepOrderError: ``step`` is not the expected step, or no robot is left.
         """
-        if step != self._step:
-            raise StepOrderError(f"coverage update for step {step}; expected step {self._step}")
-        ids = sorted(positions)
+        self._check_step(step)
+        ids = tuple(sorted(positions))
         if not ids:
             raise StepOrderError(f"step {step}: no live robot to cover the square")
         robots = np.array([point(positions[robot_id]) for robot_id in ids], dtype=np.float64)
-        stats = self._layout.cell_stats(sensors, robots, self.scenario.coverage.sensing_radius)
+        return Partition(
+            step=step,
+            ids=ids,
+            assignment=self._layout.assign(robots),
+            polygons=tuple(frozen_array(polygon) for polygon in cell_polygons(robots)),
+        )
+
+    def cover(self, partition: Partition, sensors: npt.ArrayLike) -> CoverageSnapshot:
+        """Report every cell of ``partition`` for phi at ``t_k``; refresh centroids on schedule.
+
+        Args:
+            partition: This step's ``partition``; a robot missing from it is dropped
+                (lost) and its held centroid forgotten.
+            sensors: phi at the sensors, flat row-major (FieldState.concentration).
+
+        Raises:
+            StepOrderError: ``partition`` is for another step than the expected one.
+        """
+        step = partition.step
+        self._check_step(step)
+        ids = partition.ids
+        robots = partition.assignment.robots
+        stats = self._layout.stats(
+            sensors, partition.assignment, self.scenario.coverage.sensing_radius
+        )
         refreshed = self.scenario.is_coverage_step(step)
         if refreshed:
             self._centroids = {robot_id: point(stats.centroid[n]) for n, robot_id in enumerate(ids)}
@@ -69,14 +117,13 @@ class CoordinatorStep:
                 for robot_id in ids
                 if robot_id in self._centroids
             }
-        polygons = cell_polygons(robots)
         cells = tuple(
             CellReport(
                 robot_id=robot_id,
                 centroid=self._centroids.get(robot_id, point(robots[n])),
                 mass=float(stats.mass[n]),
                 mean=float(stats.mean[n] * self._scale),
-                polygon=frozen_array(polygons[n]),
+                polygon=partition.polygons[n],
             )
             for n, robot_id in enumerate(ids)
         )
@@ -88,3 +135,23 @@ class CoordinatorStep:
             unit=self.scenario.control.unit,
             cells=cells,
         )
+
+    def update(
+        self, step: int, sensors: npt.ArrayLike, positions: Mapping[int, npt.ArrayLike]
+    ) -> CoverageSnapshot:
+        """Partition at ``t_k`` and report every live robot's cell: ``cover`` of ``partition``.
+
+        Args:
+            step: k; must follow the previous call's step.
+            sensors: phi at the sensors, flat row-major (FieldState.concentration).
+            positions: Position at ``t_k`` of each live robot, by id; a robot missing here
+                is dropped (lost) and its held centroid forgotten.
+
+        Raises:
+            StepOrderError: ``step`` is not the expected step, or no robot is left.
+        """
+        return self.cover(self.partition(step, positions), sensors)
+
+    def _check_step(self, step: int) -> None:
+        if step != self._step:
+            raise StepOrderError(f"coverage update for step {step}; expected step {self._step}")

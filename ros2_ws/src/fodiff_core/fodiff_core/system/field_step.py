@@ -21,7 +21,8 @@ class FieldStep:
             ParameterError: a source leaves the unit square within the run (``n_steps``,
                 default the scenario's).
         """
-        check_sources_in_square(scenario, scenario.n_steps if n_steps is None else n_steps)
+        self.n_steps = scenario.n_steps if n_steps is None else n_steps
+        check_sources_in_square(scenario, self.n_steps)
         self.scenario = scenario
         self._solver = FieldSolver(field_model(scenario), point_sources(scenario))
 
@@ -67,3 +68,13 @@ class FieldStep:
                     f"the field is at step {self.step}"
                 )
         self._solver.advance([Spray(command.position, command.rate) for command in ordered])
+
+    def settle(self) -> None:
+        """Do now the part of the next ``advance`` that needs no spray (``FieldSolver.settle``).
+
+        Optional, and it changes no number: the field node calls it once it has published
+        the state. Nothing is done at the run's last step, which is never advanced (a
+        moving source may leave the square after it).
+        """
+        if self.step < self.n_steps:
+            self._solver.settle()
