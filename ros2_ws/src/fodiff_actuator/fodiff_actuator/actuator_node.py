@@ -120,7 +120,6 @@ class ActuatorNode(LockstepNode):
             self.scenario.field.dt,
             self.robot_id,
         )
-        self.started = False
         self.watchdog(self._tick, self.timeout)
         if self.duplicate_check == 0:
             self._announce()
@@ -152,7 +151,7 @@ class ActuatorNode(LockstepNode):
             if coverage.step > step:
                 self.reject("coverage/state", MessageError(f"step {coverage.step} while at {step}"))
             return
-        self.started = True
+        self.start_stepping()
         try:
             cell = coverage.cell(self.robot_id)
         except KeyError:

@@ -58,7 +58,6 @@ class CoordinatorNode(LockstepNode):
         self.fields: dict[int, FieldSnapshot] = {}
         self.positions: dict[int, dict[int, ActuatorSnapshot]] = {}
         self.partition: Partition | None = None  # of the current step, once its states are in
-        self.started = False
 
         self.coverage_publisher = self.create_publisher(CoverageState, "coverage/state", LOCKSTEP)
         self.marker_publisher = self.create_publisher(MarkerArray, "coverage/markers", LATEST)
@@ -88,7 +87,7 @@ class CoordinatorNode(LockstepNode):
         if snapshot.step < self.core.step or snapshot.step in self.fields:
             return  # already handled (a repeat delivered late)
         self.fields[snapshot.step] = snapshot
-        self.started = True
+        self.start_stepping()
         self.progressed()
         self._compute_ready()
 

@@ -145,6 +145,7 @@ class FieldNode(LockstepNode):
             f"stepping {self.last_step} steps with robots {sorted(self.live)}"
         )
         self._wall_start = time.monotonic()
+        self.start_stepping()
         self._publish_or_pace()
 
     def _publish_or_pace(self) -> None:

@@ -20,6 +20,7 @@ from rclpy.clock_type import ClockType
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 from rclpy.qos import QoSProfile
+from rclpy.task import Future
 from rclpy.timer import Timer
 
 T = TypeVar("T")
@@ -59,7 +60,11 @@ COVERAGE_WAIT = 4
 # Longest wall time between two watchdog checks, in seconds. One tick of an rclpy timer costs
 # the EventsExecutor 0.2-0.5 ms of CPU here (measured), as much as the messages of a whole
 # lockstep step: 50 checks a second in each of six nodes cost a fifth of the stepping time.
-WATCHDOG_PERIOD = 0.1
+# Before the lockstep starts the checks gate it (discovery, an actuator's duplicate check),
+# so they come often; once it runs they only look for timeouts, and a lost robot may be
+# declared up to a period late.
+STARTUP_WATCHDOG_PERIOD = 0.1
+STEPPING_WATCHDOG_PERIOD = 1.0
 
 # Exit codes of a node process.
 EXIT_OK = 0
@@ -81,8 +86,12 @@ class LockstepNode(Node):
         self.bus = bus
         self.finished = False
         self.exit_code = EXIT_OK
+        # Done once the node finishes, with its exit code: a runner spins until it.
+        self.done: Future[int] = Future()
         self.rejected: Counter[str] = Counter()
         self.sent: Counter[str] = Counter()  # messages published, by topic
+        self.started = False  # the lockstep runs (see start_stepping)
+        self._watchdog: tuple[Timer, float] | None = None  # its timer and timeout
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._last_progress = time.monotonic()
 
@@ -93,10 +102,23 @@ class LockstepNode(Node):
     def watchdog(self, callback: Callable[[], None], timeout: float) -> Timer:
         """A wall-time timer for waits of ``timeout`` seconds.
 
-        It ticks every ``min(WATCHDOG_PERIOD, timeout / 4)`` seconds: rarely, since ticks cost
-        CPU, yet at least four times a timeout.
+        It ticks every ``min(STARTUP_WATCHDOG_PERIOD, timeout / 4)`` seconds, and from
+        ``start_stepping`` on every ``min(STEPPING_WATCHDOG_PERIOD, timeout / 4)``: rarely,
+        since ticks cost CPU, yet at least four times a timeout.
         """
-        return self.steady_timer(min(WATCHDOG_PERIOD, timeout / 4), callback)
+        timer = self.steady_timer(min(STARTUP_WATCHDOG_PERIOD, timeout / 4), callback)
+        self._watchdog = (timer, timeout)
+        return timer
+
+    def start_stepping(self) -> None:
+        """Note that the lockstep runs: from now on the watchdog ticks less often."""
+        if self.started:
+            return
+        self.started = True
+        if self._watchdog is not None:
+            timer, timeout = self._watchdog
+            period = min(STEPPING_WATCHDOG_PERIOD, timeout / 4)
+            timer.timer_period_ns = round(period * 1e9)
 
     def progressed(self) -> None:
         """Note that the protocol moved on (restarts the watchdog)."""
@@ -190,6 +212,7 @@ class LockstepNode(Node):
             return
         self.finished = True
         self.exit_code = exit_code
+        self.done.set_result(exit_code)
         if reason:
             log = self.get_logger().info if exit_code == EXIT_OK else self.get_logger().error
             log(reason)
