@@ -2,8 +2,10 @@
 
 "one process" hands snapshots between the nodes on the local bus (the default); "one process,
 DDS" sends them over DDS as between processes, to show what the bus saves. "processes" is one
-process per node, whose threads run under SCHED_BATCH (``fodiff_ros.scheduling``); "processes,
-default scheduling" keeps the system's policy in them, to show what SCHED_BATCH saves.
+process per node, whose threads run under SCHED_BATCH (``fodiff_ros.scheduling``), each
+process bound to one CPU (``fodiff_bringup.placement``); "processes, default scheduling" keeps
+the system's policy in them, to show what SCHED_BATCH saves, and "processes, unbound" leaves
+their placement to the system, to show what the binding saves.
 
 The layouts run side by side in one run (the machine is shared and noisy: compare the
 ratios, not the absolute numbers). For the ROS layouts the stepping time runs from the
@@ -30,6 +32,7 @@ from typing import Any
 from unittest import mock
 
 from fodiff_bringup.launch import Outcome, run_in_process, run_processes
+from fodiff_bringup.placement import NONE, PINNING_ENV
 from fodiff_core import driver
 from fodiff_core.scenario import Scenario, preset
 from fodiff_core.system import FieldSnapshot
@@ -109,6 +112,9 @@ LAYOUTS: dict[str, Callable[[Scenario], Timing]] = {
     "processes": on_graph(run_processes, metrics_only=True),
     "processes, default scheduling": with_environment(
         on_graph(run_processes, metrics_only=True), **{SCHEDULING_ENV: DEFAULT}
+    ),
+    "processes, unbound": with_environment(
+        on_graph(run_processes, metrics_only=True), **{PINNING_ENV: NONE}
     ),
     "processes, full monitor": on_graph(run_processes),
 }

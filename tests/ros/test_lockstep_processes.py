@@ -3,46 +3,56 @@
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import pytest
 from fodiff_bringup.launch import run_processes
+from fodiff_bringup.placement import cpu_plan
 from fodiff_testing.processes import process_table
 from fodiff_testing.runs import assert_identical, headless, short
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
 ACTUATORS = [f"actuator_{i}" for i in range(4)]
+NODES = ["field", "coordinator", *ACTUATORS]  # lockstep order
+T = TypeVar("T")
 
 
-def node_thread_policies() -> dict[str, set[int]]:
-    """The scheduling policies of the threads of this process's node processes, by script."""
-    policies: dict[str, set[int]] = {}
+def node_threads(read: Callable[[int], T]) -> dict[str, set[T]]:
+    """``read(thread id)`` of every thread of this process's node processes, by node name."""
+    facts: dict[str, set[T]] = {}
     for pid, fields in process_table():
         if int(fields[1]) != os.getpid():
             continue
         try:
-            command = Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")
+            raw = Path(f"/proc/{pid}/cmdline").read_bytes()
+            command = [part.decode() for part in raw.split(b"\0")]
         except OSError:
             continue  # ended meanwhile
-        scripts = [Path(part.decode()).name for part in command if part.endswith(b".py")]
+        scripts = [Path(part).name for part in command if part.endswith(".py")]
         if not scripts or not scripts[0].startswith("run_"):
             continue
+        name = scripts[0].removeprefix("run_").removesuffix(".py")
+        if name == "actuator":
+            name += "_" + command[command.index("--id") + 1]
         for task in Path(f"/proc/{pid}/task").iterdir():
             try:
-                policies.setdefault(scripts[0], set()).add(os.sched_getscheduler(int(task.name)))
+                facts.setdefault(name, set()).add(read(int(task.name)))
             except OSError:
                 continue
-    return policies
+    return facts
 
 
 def test_processes_started_field_first_equal_headless_driver() -> None:
-    seen: dict[str, set[int]] = {}
+    policies: dict[str, set[int]] = {}
+    cpus: dict[str, set[frozenset[int]]] = {}
 
     def look_at_the_nodes(_: Any) -> None:
-        if not seen:
-            seen.update(node_thread_policies())
+        if not policies:
+            policies.update(node_threads(os.sched_getscheduler))
+            cpus.update(node_threads(lambda thread: frozenset(os.sched_getaffinity(thread))))
 
     outcome = run_processes(
         short("static"),
@@ -55,10 +65,11 @@ def test_processes_started_field_first_equal_headless_driver() -> None:
     assert outcome.complete
     assert_identical(outcome.result, headless("static"))
     if hasattr(os, "SCHED_BATCH"):  # every thread of every node, Fast DDS' too
-        assert seen == {
-            script: {os.SCHED_BATCH}
-            for script in ("run_field.py", "run_coordinator.py", "run_actuator.py")
-        }
+        assert policies == {name: {os.SCHED_BATCH} for name in NODES}
+    # every thread of every node on the node's CPU (for 2 CPUs: field and even robots on
+    # the first, coordinator and odd robots on the second)
+    plan = cpu_plan(NODES, sorted(os.sched_getaffinity(0)))
+    assert cpus == {name: {frozenset({plan[name]})} for name in NODES}
 
 
 def test_processes_started_actuators_first_equal_headless_driver() -> None:

@@ -36,6 +36,7 @@ from rclpy.task import Future
 
 from fodiff_bringup.graph import build_nodes
 from fodiff_bringup.monitor import MonitorNode
+from fodiff_bringup.placement import bind, node_cpus
 from fodiff_bringup.recorder import RecorderNode
 
 Progress = Callable[[FieldSnapshot], None]
@@ -298,6 +299,9 @@ def run_processes(
 ) -> Outcome:
     """Every node in its own process (through the entry scripts), monitored from here.
 
+    Each node process is bound to one CPU (``fodiff_bringup.placement``; ``FODIFF_PINNING=none``
+    leaves the placement to the system).
+
     Args:
         scenario: What to run; it reaches the processes as a parameter file.
         bag: Where to record (None: no bag).
@@ -315,6 +319,7 @@ def run_processes(
     Raises:
         KeyboardInterrupt: Ctrl-C, here or in a node (which then exits with code 130); every
             node is stopped and the bag closed first.
+        ParameterError: ``FODIFF_PINNING`` names no known placement (before any start).
     """
     started = time.monotonic()
     with tempfile.TemporaryDirectory(prefix="fodiff-") as scratch:
@@ -329,10 +334,13 @@ def run_processes(
             ros_arguments,
             [*field_arguments, "-p", f"lockstep.listeners:={session.listeners}"],
         )
+        cpus = node_cpus(list(commands))  # lockstep order, whatever the start order
         processes: dict[str, subprocess.Popen[bytes]] = {}
         try:
             for name in order or list(commands):
                 processes[name] = subprocess.Popen(commands[name])
+                if name in cpus:
+                    bind(processes[name].pid, cpus[name])
                 time.sleep(start_delay)
 
             ended_at: list[float] = []

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import os
 import sys
 import time
 from collections.abc import Sequence
@@ -22,6 +23,7 @@ from fodiff_core.system import FieldSnapshot, check_sources_in_square
 from rclpy.executors import ExternalShutdownException
 
 from fodiff_bringup.launch import Outcome, run_in_process, run_processes
+from fodiff_bringup.placement import pinning_choice
 
 
 def scenario_from_options(options: argparse.Namespace) -> Scenario:
@@ -135,6 +137,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         scenario = scenario_from_options(options)
         check_sources_in_square(scenario, scenario.n_steps)
+        if options.processes:
+            pinning_choice(os.environ)
     except (ParameterError, FileNotFoundError) as err:
         print(f"run_system: {err}", file=sys.stderr)
         return 2
