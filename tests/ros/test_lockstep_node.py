@@ -1,4 +1,4 @@
-"""LockstepNode: the watchdog's tick periods, and the future a runner spins until."""
+"""LockstepNode: the watchdog ticks less often once the lockstep runs."""
 
 from __future__ import annotations
 
@@ -6,7 +6,6 @@ from typing import Any
 
 import pytest
 from fodiff_ros.lockstep_node import (
-    EXIT_FAILED,
     STARTUP_WATCHDOG_PERIOD,
     STEPPING_WATCHDOG_PERIOD,
     LockstepNode,
@@ -38,14 +37,3 @@ def test_the_watchdog_ticks_less_often_once_the_lockstep_runs(
     finally:
         node.destroy_node()
 
-
-def test_finishing_completes_the_done_future_with_the_exit_code_once(rclpy_context: Any) -> None:
-    node = LockstepNode("finishing", context=rclpy_context)
-    try:
-        assert not node.done.done()
-        node.finish(EXIT_FAILED, "lost")
-        node.finish(0, "again")  # the first end counts
-        assert node.done.result() == EXIT_FAILED
-        assert (node.finished, node.exit_code) == (True, EXIT_FAILED)
-    finally:
-        node.destroy_node()

@@ -20,7 +20,6 @@ from rclpy.clock_type import ClockType
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 from rclpy.qos import QoSProfile
-from rclpy.task import Future
 from rclpy.timer import Timer
 
 T = TypeVar("T")
@@ -86,8 +85,6 @@ class LockstepNode(Node):
         self.bus = bus
         self.finished = False
         self.exit_code = EXIT_OK
-        # Done once the node finishes, with its exit code: a runner spins until it.
-        self.done: Future[int] = Future()
         self.rejected: Counter[str] = Counter()
         self.sent: Counter[str] = Counter()  # messages published, by topic
         self.started = False  # the lockstep runs (see start_stepping)
@@ -212,7 +209,6 @@ class LockstepNode(Node):
             return
         self.finished = True
         self.exit_code = exit_code
-        self.done.set_result(exit_code)
         if reason:
             log = self.get_logger().info if exit_code == EXIT_OK else self.get_logger().error
             log(reason)

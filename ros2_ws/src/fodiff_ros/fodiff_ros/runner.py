@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import faulthandler
 import sys
+import time
 from collections.abc import Callable, Sequence
 
 import rclpy
@@ -22,10 +23,7 @@ from fodiff_ros.fastdds import use_fodiff_profile
 from fodiff_ros.lockstep_node import EXIT_BAD_PARAMETER, EXIT_INTERRUPTED, LockstepNode
 from fodiff_ros.scheduling import apply_scheduling
 from rclpy.executors import ExternalShutdownException
-from rclpy.task import Future
 
-# Longest wall time between two checks for a Ctrl-C.
-SPIN_SECONDS = 0.1
 # After finishing, keep serving a moment so the last messages reach their subscribers.
 LINGER_SECONDS = 0.5
 # Longest wall time of the ROS cleanup (executor, node, context). Fast DDS can livelock
@@ -67,13 +65,11 @@ def run_node(factory: Callable[[], LockstepNode], args: Sequence[str] | None = N
             executor = make_executor()
             executor.add_node(node)
             try:
-                # Back in Python every SPIN_SECONDS only, for a Ctrl-C, which the executor
-                # leaves to the caller: spinning once per event, with an rclpy.ok() check
-                # each time, cost a tenth of a node's time.
                 while rclpy.ok() and not node.finished:
-                    executor.spin_until_future_complete(node.done, timeout_sec=SPIN_SECONDS)
-                if rclpy.ok():
-                    executor.spin_until_future_complete(Future(), timeout_sec=LINGER_SECONDS)
+                    executor.spin_once(timeout_sec=0.1)
+                linger_until = time.monotonic() + LINGER_SECONDS
+                while rclpy.ok() and time.monotonic() < linger_until:
+                    executor.spin_once(timeout_sec=0.05)
             except Exception:
                 # A callback that publishes while Ctrl-C shuts the context down under it
                 # raises (seen: "publisher's context is invalid"): that is the interruption.
