@@ -48,11 +48,13 @@ def node_threads(read: Callable[[int], T]) -> dict[str, set[T]]:
 def test_processes_started_field_first_equal_headless_driver() -> None:
     policies: dict[str, set[int]] = {}
     cpus: dict[str, set[frozenset[int]]] = {}
+    launcher: list[int] = []  # this thread's policy while it runs the graph
 
     def look_at_the_nodes(_: Any) -> None:
         if not policies:
             policies.update(node_threads(os.sched_getscheduler))
             cpus.update(node_threads(lambda thread: frozenset(os.sched_getaffinity(thread))))
+            launcher.append(os.sched_getscheduler(0))
 
     outcome = run_processes(
         short("static"),
@@ -66,6 +68,8 @@ def test_processes_started_field_first_equal_headless_driver() -> None:
     assert_identical(outcome.result, headless("static"))
     if hasattr(os, "SCHED_BATCH"):  # every thread of every node, Fast DDS' too
         assert policies == {name: {os.SCHED_BATCH} for name in NODES}
+        # the launcher's thread too while the graph runs, and its own policy again after
+        assert (launcher, os.sched_getscheduler(0)) == ([os.SCHED_BATCH], os.SCHED_OTHER)
     # every thread of every node on the node's CPU (for 2 CPUs: field and even robots on
     # the first, coordinator and odd robots on the second)
     plan = cpu_plan(NODES, sorted(os.sched_getaffinity(0)))

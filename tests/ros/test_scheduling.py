@@ -1,14 +1,18 @@
-"""Node processes run their threads under SCHED_BATCH unless FODIFF_SCHEDULING=default."""
+"""Node processes, and a launcher's thread while it runs a graph, take SCHED_BATCH unless
+FODIFF_SCHEDULING=default."""
 
 from __future__ import annotations
 
 import json
 import os
 import textwrap
+import threading
+from collections.abc import Callable
+from typing import Any
 
 import pytest
 from fodiff_core.errors import ParameterError
-from fodiff_ros.scheduling import SCHEDULING_ENV, scheduling_choice
+from fodiff_ros.scheduling import SCHEDULING_ENV, batch_thread, scheduling_choice
 from fodiff_testing.processes import run_python, run_script
 
 pytestmark = [
@@ -115,3 +119,42 @@ def test_a_node_process_with_an_unknown_policy_exits_with_code_2(
     completed = run_script("run_field.py", timeout=60.0)
     assert completed.returncode == 2, completed.stderr
     assert f"bad parameter: {SCHEDULING_ENV} = 'fifo'" in completed.stderr
+
+
+def _in_a_new_thread(work: Callable[[], Any]) -> Any:
+    """``work()`` run in a thread of its own, so this one keeps its policy whatever happens."""
+    results: list[Any] = []
+    worker = threading.Thread(target=lambda: results.append(work()))
+    worker.start()
+    worker.join(timeout=30.0)
+    return results[0]
+
+
+def _batch_thread_report(environ: dict[str, str], policy: int | None = None) -> Any:
+    """(moved, policy inside, policy of a thread started inside, policy after)."""
+
+    def work() -> Any:
+        if policy is not None:
+            os.sched_setscheduler(0, policy, os.sched_param(0))
+        with batch_thread(environ) as moved:
+            inside = os.sched_getscheduler(0)
+            started_inside = _in_a_new_thread(lambda: os.sched_getscheduler(0))
+        return moved, inside, started_inside, os.sched_getscheduler(0)
+
+    return _in_a_new_thread(work)
+
+
+def test_batch_thread_moves_the_thread_and_what_it_starts_then_restores_it() -> None:
+    batch, other = os.SCHED_BATCH, os.SCHED_OTHER
+    assert _batch_thread_report({}) == (True, batch, batch, other)
+
+
+def test_batch_thread_changes_nothing_with_default_scheduling_or_another_policy() -> None:
+    other, idle = os.SCHED_OTHER, os.SCHED_IDLE
+    assert _batch_thread_report({SCHEDULING_ENV: "default"}) == (False, other, other, other)
+    assert _batch_thread_report({}, policy=idle) == (False, idle, idle, idle)
+    with (
+        pytest.raises(ParameterError, match=f"{SCHEDULING_ENV} = 'fifo'"),
+        batch_thread({SCHEDULING_ENV: "fifo"}),
+    ):
+        pass

@@ -29,6 +29,7 @@ from fodiff_ros.local_bus import LocalBus
 from fodiff_ros.lockstep_node import EXIT_INTERRUPTED, LockstepNode
 from fodiff_ros.qos import graph_topics
 from fodiff_ros.runner import bound_cleanup, end_cleanup
+from fodiff_ros.scheduling import batch_thread
 from rclpy.context import Context
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
@@ -255,6 +256,11 @@ def run_in_process(
         session.close()
 
 
+def node_names(robots: Sequence[int]) -> list[str]:
+    """The node names of a graph with ``robots``, in lockstep order."""
+    return ["field", "coordinator", *(f"actuator_{robot_id}" for robot_id in robots)]
+
+
 def node_commands(
     parameter_file: Path,
     robots: Sequence[int],
@@ -276,13 +282,12 @@ def node_commands(
             *(["--ros-args", *ros] if ros else []),
         ]
 
-    commands = {
-        "field": command("run_field.py", extra=field_arguments),
-        "coordinator": command("run_coordinator.py"),
-    }
-    for robot_id in robots:
-        commands[f"actuator_{robot_id}"] = command("run_actuator.py", "--id", str(robot_id))
-    return commands
+    command_lines = [
+        command("run_field.py", extra=field_arguments),
+        command("run_coordinator.py"),
+        *(command("run_actuator.py", "--id", str(robot_id)) for robot_id in robots),
+    ]
+    return dict(zip(node_names(robots), command_lines, strict=True))
 
 
 def run_processes(
@@ -300,7 +305,9 @@ def run_processes(
     """Every node in its own process (through the entry scripts), monitored from here.
 
     Each node process is bound to one CPU (``fodiff_bringup.placement``; ``FODIFF_PINNING=none``
-    leaves the placement to the system).
+    leaves the placement to the system). While the graph runs, this thread and the Fast DDS
+    threads of the monitor run under SCHED_BATCH as the nodes do (``fodiff_ros.scheduling``;
+    ``FODIFF_SCHEDULING=default`` keeps the system's policy).
 
     Args:
         scenario: What to run; it reaches the processes as a parameter file.
@@ -319,10 +326,12 @@ def run_processes(
     Raises:
         KeyboardInterrupt: Ctrl-C, here or in a node (which then exits with code 130); every
             node is stopped and the bag closed first.
-        ParameterError: ``FODIFF_PINNING`` names no known placement (before any start).
+        ParameterError: ``FODIFF_PINNING`` or ``FODIFF_SCHEDULING`` names no known choice
+            (before anything starts).
     """
     started = time.monotonic()
-    with tempfile.TemporaryDirectory(prefix="fodiff-") as scratch:
+    cpus = node_cpus(node_names(range(scenario.robots.count)))
+    with tempfile.TemporaryDirectory(prefix="fodiff-") as scratch, batch_thread():
         parameter_file = Path(scratch) / "scenario.yaml"
         parameter_file.write_text(scenario_yaml(scenario), encoding="utf-8")
         session = _Session(
@@ -334,7 +343,6 @@ def run_processes(
             ros_arguments,
             [*field_arguments, "-p", f"lockstep.listeners:={session.listeners}"],
         )
-        cpus = node_cpus(list(commands))  # lockstep order, whatever the start order
         processes: dict[str, subprocess.Popen[bytes]] = {}
         try:
             for name in order or list(commands):

@@ -20,6 +20,7 @@ from fodiff_core.driver import RunResult, paper_table
 from fodiff_core.errors import ParameterError
 from fodiff_core.scenario import PRESETS, Scenario, load_scenario
 from fodiff_core.system import FieldSnapshot, check_sources_in_square
+from fodiff_ros.scheduling import scheduling_choice
 from rclpy.executors import ExternalShutdownException
 
 from fodiff_bringup.launch import Outcome, run_in_process, run_processes
@@ -139,6 +140,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         check_sources_in_square(scenario, scenario.n_steps)
         if options.processes:
             pinning_choice(os.environ)
+            scheduling_choice(os.environ)
     except (ParameterError, FileNotFoundError) as err:
         print(f"run_system: {err}", file=sys.stderr)
         return 2

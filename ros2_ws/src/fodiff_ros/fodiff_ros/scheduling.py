@@ -9,6 +9,11 @@ node's step, which then goes on with cold caches: about 25 involuntary context s
 runs once the running thread blocks or has used its time slice. The lockstep loses nothing by
 that: a node that has sent its messages waits for the next ones and blocks at once.
 
+The launcher of a multi-process run watches the graph from its own process (its monitor
+subscribes to field/state), so while it runs the graph its thread and the Fast DDS threads
+it starts take SCHED_BATCH as well (``batch_thread``): their wake-ups preempted the nodes'
+steps the same way, about 7% of the stepping time once the nodes are bound to CPUs.
+
 ``FODIFF_SCHEDULING=default`` keeps the system's policy. Threads under another policy than
 the default one (real-time settings from a Fast DDS profile, for instance) are left alone.
 """
@@ -16,7 +21,9 @@ the default one (real-time settings from a Fast DDS profile, for instance) are l
 from __future__ import annotations
 
 import os
-from collections.abc import Mapping
+import threading
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from pathlib import Path
 
 from fodiff_core.errors import ParameterError
@@ -62,3 +69,28 @@ def apply_scheduling(environ: Mapping[str, str] = os.environ) -> int:
         except OSError:  # the thread ended meanwhile
             continue
     return moved
+
+
+@contextmanager
+def batch_thread(environ: Mapping[str, str] = os.environ) -> Iterator[bool]:
+    """Run the calling thread, and the threads it starts meanwhile, under the chosen policy.
+
+    On exit the calling thread gets its policy back; the threads it started keep theirs
+    (they end with the ROS context they serve). Yields whether the thread was moved.
+
+    Raises:
+        ParameterError: ``FODIFF_SCHEDULING`` names no known policy.
+    """
+    thread_id = threading.get_native_id()
+    moved = (
+        scheduling_choice(environ) == BATCH
+        and hasattr(os, "SCHED_BATCH")
+        and os.sched_getscheduler(thread_id) == os.SCHED_OTHER
+    )
+    if moved:
+        os.sched_setscheduler(thread_id, os.SCHED_BATCH, os.sched_param(0))
+    try:
+        yield moved
+    finally:
+        if moved:
+            os.sched_setscheduler(thread_id, os.SCHED_OTHER, os.sched_param(0))
