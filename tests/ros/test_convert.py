@@ -50,7 +50,8 @@ def test_an_own_cell_snapshot_holds_the_sent_cell_bit_for_bit() -> None:
         cell, expected = own.cell(robot_id), received.cell(robot_id)
         assert cell.centroid == expected.centroid == sent.cell(robot_id).centroid
         assert (cell.mass, cell.mean) == (expected.mass, expected.mean)
-        assert np.array_equal(cell.polygon, sent.cell(robot_id).polygon)
+        assert np.array_equal(expected.polygon, sent.cell(robot_id).polygon)
+        assert cell.polygon.shape == (0, 2)  # the actuator does not use it
         assert not cell.polygon.flags.writeable
 
 
@@ -63,6 +64,10 @@ def test_the_own_cell_of_a_robot_the_coordinator_dropped_is_absent() -> None:
 
 def test_an_own_cell_snapshot_checks_the_unit_and_its_cell_only() -> None:
     message, _ = _coverage()
+    message.cells[0].polygon = np.array([0.0, 0.0, 0.5, math.nan, 0.0, 0.5])  # unused by robots
+    assert coverage_snapshot(message, 0.004, 0).cell(0).polygon.shape == (0, 2)
+    with pytest.raises(MessageError, match="polygon of robot 0 is not finite"):
+        coverage_snapshot(message, 0.004)
     message.cells[1].centroid.x = math.nan
     assert coverage_snapshot(message, 0.004, 0).cell(0).robot_id == 0  # another robot's cell
     with pytest.raises(MessageError, match=r"centroid\.x = nan is not finite"):

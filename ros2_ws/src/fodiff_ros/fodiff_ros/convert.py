@@ -28,6 +28,9 @@ from std_msgs.msg import Header
 
 FRAME_ID = "map"
 UNITS = ("nodal", "density")
+# The polygon of a cell converted without it (an actuator's own cell).
+_NO_POLYGON = np.empty((0, 2))
+_NO_POLYGON.flags.writeable = False
 
 # rosbags' classes of the messages the nodes send (``fodiff_ros.wire`` encodes them)
 _TIME = rosbags_class("builtin_interfaces/msg/Time")
@@ -249,15 +252,17 @@ def _checked_cells(message: Message) -> list[Message]:
     return cells
 
 
-def _cell_report(cell: Message) -> CellReport:
-    coordinates = np.frombuffer(cell.polygon, dtype=np.float64)
-    if coordinates.size % 2 or not np.isfinite(coordinates).all():
-        raise MessageError(
-            f"polygon of robot {cell.robot_id} is not finite (x, y) pairs: "
-            f"{coordinates.size} values"
-        )
-    polygon = coordinates.reshape(-1, 2).copy()
-    polygon.flags.writeable = False
+def _cell_report(cell: Message, with_polygon: bool = True) -> CellReport:
+    polygon = _NO_POLYGON
+    if with_polygon:
+        coordinates = np.frombuffer(cell.polygon, dtype=np.float64)
+        if coordinates.size % 2 or not np.isfinite(coordinates).all():
+            raise MessageError(
+                f"polygon of robot {cell.robot_id} is not finite (x, y) pairs: "
+                f"{coordinates.size} values"
+            )
+        polygon = coordinates.reshape(-1, 2).copy()
+        polygon.flags.writeable = False
     return CellReport(
         robot_id=cell.robot_id,
         centroid=_in_square(cell.centroid.x, cell.centroid.y, "centroid"),
@@ -272,8 +277,10 @@ def coverage_snapshot(
 ) -> CoverageSnapshot:
     """Coverage snapshot of a CoverageState; with ``robot_id``, of that robot's cell only.
 
-    An actuator uses its own cell only, so only that cell's values are converted (and
-    checked); its snapshot holds no cell if the robot is not in the message.
+    An actuator uses its own cell's centroid, mass and mean only, so only those are
+    converted (and checked); its snapshot holds no cell if the robot is not in the message,
+    and the cell's polygon is left out (empty): converting it cost each actuator process
+    about 5% of a step (numpy's per-call cost, paid with cold caches between processes).
 
     Raises:
         MessageError: an unknown unit, repeated or unsorted robot ids, centroids outside the
@@ -287,5 +294,5 @@ def coverage_snapshot(
         t=message.step * dt,
         refreshed=message.centroids_refreshed,
         unit=message.unit,
-        cells=tuple(_cell_report(cell) for cell in cells),
+        cells=tuple(_cell_report(cell, with_polygon=robot_id is None) for cell in cells),
     )

@@ -71,7 +71,9 @@ class CellReport:
         mass: Cell mass (eq. 12), amount.
         mean: Mean concentration over cell ∩ sensing disc (section 4.5), in the
             controllers' unit (nodal ``h^2 phi`` or density ``phi``).
-        polygon: ``(K, 2)`` counter-clockwise cell clipped to the square, read-only.
+        polygon: ``(K, 2)`` counter-clockwise cell clipped to the square, read-only;
+            ``(0, 2)`` for an empty cell, and in an actuator's own-cell snapshot, which
+            leaves it out.
     """
 
     robot_id: int
