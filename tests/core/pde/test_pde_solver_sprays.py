@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from fodiff_core.pde import FieldModel, FieldSolver, Grid, Spray, SprayShape
+from fodiff_core.pde import FieldModel, FieldSolver, Grid, PointSource, Spray, SprayShape
 
 
 def _run(solver: FieldSolver, sprays: list[Spray], steps: int) -> tuple[np.ndarray, np.ndarray]:
@@ -67,3 +67,12 @@ def test_without_clipping_the_field_goes_negative_and_nothing_is_wasted(l1_refer
     assert not wasted.any()
     derivative = l1_reference(amounts, model.alpha, model.lam, model.dt)
     np.testing.assert_allclose(derivative, -1.0, rtol=1e-10)
+
+
+def test_a_spray_of_rate_zero_changes_nothing():
+    model = FieldModel(dt=0.01, grid=Grid(nx=8, ny=6))
+    sprayed, plain = FieldSolver(model, [PointSource()]), FieldSolver(model, [PointSource()])
+    for _ in range(3):
+        sprayed.advance([Spray((0.3, 0.3), 0.0), Spray((0.6, 0.4), -0.0)])
+        plain.advance()
+    np.testing.assert_array_equal(sprayed.phi, plain.phi)

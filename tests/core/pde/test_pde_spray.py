@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 from fodiff_core.errors import ParameterError
-from fodiff_core.pde import SPRAY_SHAPES, Grid, Spray, SprayShape, footprint
+from fodiff_core.pde import SPRAY_SHAPES, Grid, Spray, SprayShape, footprint, footprints
 
 GRID = Grid(nx=30, ny=30)
 
@@ -75,3 +75,26 @@ def test_unknown_shape_and_bad_widths_are_refused():
         ParameterError, match=r"sigma = 0.0 is outside the allowed range \(0.0, inf"
     ):
         SprayShape(sigma=0.0)
+
+
+POSITIONS = [(0.45, 0.55), (0.0, 1.0), (0.71, 0.02), (0.45, 0.55)]
+
+
+@pytest.mark.parametrize("kind", sorted(SPRAY_SHAPES))
+def test_a_batch_of_sprays_gives_each_spray_its_own_footprint_bit_for_bit(kind):
+    shape = SprayShape(kind=kind, radius=0.1)
+    batch = footprints(GRID, shape, POSITIONS)
+    assert batch.shape == (4, *GRID.shape)
+    for row, position in zip(batch, POSITIONS, strict=True):
+        np.testing.assert_array_equal(row, footprint(GRID, shape, position))
+        np.testing.assert_array_equal(row, footprints(GRID, shape, [position, (0.5, 0.5)])[0])
+
+
+def test_the_gaussian_is_the_outer_product_of_the_normalised_axis_gaussians():
+    shape = SprayShape(sigma=0.05)
+    x, y = 0.71, 0.02
+    gx = GRID.weights_x() * np.exp(-0.5 * ((GRID.x() - x) / shape.sigma) ** 2)
+    gy = GRID.weights_y() * np.exp(-0.5 * ((GRID.y() - y) / shape.sigma) ** 2)
+    np.testing.assert_array_equal(
+        footprint(GRID, shape, (x, y)), np.outer(gy / gy.sum(), gx / gx.sum())
+    )

@@ -18,7 +18,7 @@ from fodiff_core.pde.sources import (
     StaticPath,
     bilinear_weights,
 )
-from fodiff_core.pde.spray import SPRAY_SHAPES, Spray, SprayShape, footprint
+from fodiff_core.pde.spray import SPRAY_SHAPES, Spray, SprayShape, footprint, footprints
 
 __all__ = [
     "SPRAY_SHAPES",
@@ -40,5 +40,6 @@ __all__ = [
     "field_metrics",
     "flux_matrix",
     "footprint",
+    "footprints",
     "laplacian",
 ]

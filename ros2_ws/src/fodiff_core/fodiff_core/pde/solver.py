@@ -16,7 +16,7 @@ from fodiff_core.pde.laplacian import flux_matrix
 from fodiff_core.pde.metrics import FieldMetrics, field_metrics
 from fodiff_core.pde.model import FieldModel
 from fodiff_core.pde.sources import PointSource, bilinear_weights
-from fodiff_core.pde.spray import Spray, footprint
+from fodiff_core.pde.spray import Spray, footprints
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -148,9 +148,14 @@ class FieldSolver:
         for number, spray in enumerate(sprays):
             if not isinstance(spray, Spray):
                 raise ParameterError(f"sprays[{number}] = {spray!r} is not one of Spray")
-            # eq. (10): g(x, y; l_i) u_si with g normalised to a unit discrete integral.
-            inflow += spray.rate * footprint(self.model.grid, self.model.spray_shape,
-                                             spray.position).ravel()
+        spraying = [spray for spray in sprays if spray.rate != 0.0]  # adding 0 changes nothing
+        if spraying:
+            shares = footprints(
+                self.model.grid, self.model.spray_shape, [spray.position for spray in spraying]
+            )
+            for spray, share in zip(spraying, shares, strict=True):
+                # eq. (10): g(x, y; l_i) u_si with g normalised to a unit discrete integral.
+                inflow += spray.rate * share.ravel()
         if forcing is not None:
             inflow += self._weights * _node_array("forcing", forcing, self._shape).ravel()
 

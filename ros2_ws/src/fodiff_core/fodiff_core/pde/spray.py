@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import NamedTuple
@@ -14,6 +14,7 @@ from fodiff_core.errors import ParameterError, check_choice, check_real
 from fodiff_core.pde.grid import Grid
 
 FloatArray = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.intp]
 
 
 @dataclass(frozen=True)
@@ -60,7 +61,8 @@ class Spray:
         check_real("rate", self.rate, high=0.0)
 
 
-Footprint = Callable[[Grid, SprayShape, float, float], FloatArray]
+# m positions (x, y arrays) -> the (m, ny + 1, nx + 1) amount shares of their sprays
+Footprints = Callable[[Grid, SprayShape, FloatArray, FloatArray], FloatArray]
 
 
 class _Nodes(NamedTuple):
@@ -82,31 +84,60 @@ def _nodes(grid: Grid) -> _Nodes:
     return _Nodes(*arrays)
 
 
-def _gaussian(grid: Grid, shape: SprayShape, x: float, y: float) -> FloatArray:
+# Every robot sprays every step, so each shape spreads all the sprays of a step at once: one
+# numpy call per array instead of one per spray (each call costs more than its arithmetic
+# here). Row i is computed element by element as a spray alone would be, so it is the same
+# bit for bit whatever the other rows.
+
+
+def _gaussian(grid: Grid, shape: SprayShape, x: FloatArray, y: FloatArray) -> FloatArray:
     # Separable: g = gx(x) gy(y), so the discrete integral factorises too.
     nodes = _nodes(grid)
-    gx = nodes.weights_x * np.exp(-0.5 * ((nodes.x - x) / shape.sigma) ** 2)
-    gy = nodes.weights_y * np.exp(-0.5 * ((nodes.y - y) / shape.sigma) ** 2)
-    return np.outer(gy / gy.sum(), gx / gx.sum())
+    gx = nodes.weights_x * np.exp(-0.5 * ((nodes.x - x[:, np.newaxis]) / shape.sigma) ** 2)
+    gy = nodes.weights_y * np.exp(-0.5 * ((nodes.y - y[:, np.newaxis]) / shape.sigma) ** 2)
+    gx /= gx.sum(axis=1, keepdims=True)
+    gy /= gy.sum(axis=1, keepdims=True)
+    return gy[:, :, np.newaxis] * gx[:, np.newaxis, :]
 
 
-def _delta(grid: Grid, shape: SprayShape, x: float, y: float) -> FloatArray:
+def _nearest_nodes(grid: Grid, x: FloatArray, y: FloatArray) -> tuple[IntArray, ...]:
+    """Indices (spray, row, column) of each spray's nearest node."""
+    rows = np.rint(y * grid.ny).astype(np.intp)
+    columns = np.rint(x * grid.nx).astype(np.intp)
+    return np.arange(x.size), rows, columns
+
+
+def _delta(grid: Grid, shape: SprayShape, x: FloatArray, y: FloatArray) -> FloatArray:
     del shape
-    shares = np.zeros(grid.shape)
-    shares[round(y * grid.ny), round(x * grid.nx)] = 1.0
+    shares = np.zeros((x.size, *grid.shape))
+    shares[_nearest_nodes(grid, x, y)] = 1.0
     return shares
 
 
-def _disc(grid: Grid, shape: SprayShape, x: float, y: float) -> FloatArray:
+def _disc(grid: Grid, shape: SprayShape, x: FloatArray, y: FloatArray) -> FloatArray:
     nodes = _nodes(grid)
-    distance2 = (nodes.x[np.newaxis, :] - x) ** 2 + (nodes.y[:, np.newaxis] - y) ** 2
-    inside = distance2 <= shape.radius**2
-    inside[round(y * grid.ny), round(x * grid.nx)] = True
+    dx = nodes.x[np.newaxis, np.newaxis, :] - x[:, np.newaxis, np.newaxis]
+    dy = nodes.y[np.newaxis, :, np.newaxis] - y[:, np.newaxis, np.newaxis]
+    inside = dx**2 + dy**2 <= shape.radius**2
+    inside[_nearest_nodes(grid, x, y)] = True
     shares: FloatArray = np.where(inside, nodes.weights, 0.0)
-    return shares / float(shares.sum())
+    shares /= shares.sum(axis=(1, 2), keepdims=True)
+    return shares
 
 
-SPRAY_SHAPES: dict[str, Footprint] = {"delta": _delta, "disc": _disc, "gaussian": _gaussian}
+SPRAY_SHAPES: dict[str, Footprints] = {"delta": _delta, "disc": _disc, "gaussian": _gaussian}
+
+
+def footprints(
+    grid: Grid, shape: SprayShape, positions: Sequence[tuple[float, float]]
+) -> FloatArray:
+    """Amount shares ``w * g`` of sprays at ``positions``, ``(m, ny + 1, nx + 1)``.
+
+    Each row sums to exactly 1 and is ``footprint(grid, shape, positions[i])`` bit for bit.
+    The density g itself is ``footprints / grid.node_weights()``.
+    """
+    xy = np.array(positions, dtype=np.float64).reshape(-1, 2)
+    return SPRAY_SHAPES[shape.kind](grid, shape, xy[:, 0].copy(), xy[:, 1].copy())
 
 
 def footprint(grid: Grid, shape: SprayShape, position: tuple[float, float]) -> FloatArray:
@@ -114,5 +145,5 @@ def footprint(grid: Grid, shape: SprayShape, position: tuple[float, float]) -> F
 
     The density g itself is ``footprint / grid.node_weights()``.
     """
-    rule = SPRAY_SHAPES[shape.kind]
-    return rule(grid, shape, float(position[0]), float(position[1]))
+    shares: FloatArray = footprints(grid, shape, [position])[0]
+    return shares
