@@ -108,21 +108,27 @@ class CoordinatorStep:
         stats = self._layout.stats(
             sensors, partition.assignment, self.scenario.coverage.sensing_radius
         )
+        # As Python floats at once (bit-exact): indexing numpy arrays robot by robot cost more
+        # than the statistics, between processes.
+        masses = stats.mass.tolist()
+        means = (stats.mean * self._scale).tolist()
         refreshed = self.scenario.is_coverage_step(step)
         if refreshed:
-            self._centroids = {robot_id: point(stats.centroid[n]) for n, robot_id in enumerate(ids)}
+            centroids = stats.centroid.tolist()
+            self._centroids = {robot_id: tuple(centroids[n]) for n, robot_id in enumerate(ids)}
         else:  # forget lost robots; the others hold their centroid, or sit on their position
             self._centroids = {
                 robot_id: self._centroids[robot_id]
                 for robot_id in ids
                 if robot_id in self._centroids
             }
+        positions = robots.tolist()
         cells = tuple(
             CellReport(
                 robot_id=robot_id,
-                centroid=self._centroids.get(robot_id, point(robots[n])),
-                mass=float(stats.mass[n]),
-                mean=float(stats.mean[n] * self._scale),
+                centroid=self._centroids.get(robot_id, tuple(positions[n])),
+                mass=masses[n],
+                mean=means[n],
                 polygon=partition.polygons[n],
             )
             for n, robot_id in enumerate(ids)
