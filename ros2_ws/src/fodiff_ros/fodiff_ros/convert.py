@@ -279,8 +279,8 @@ def coverage_snapshot(
 
     An actuator uses its own cell's centroid, mass and mean only, so only those are
     converted (and checked); its snapshot holds no cell if the robot is not in the message,
-    and the cell's polygon is left out (empty): converting it cost each actuator process
-    about 5% of a step (numpy's per-call cost, paid with cold caches between processes).
+    and the cell's polygon is left out (empty). Between processes every numpy call is dear
+    (cold caches, ``docs/design-notes.md``), and the actuator never reads the polygon.
 
     Raises:
         MessageError: an unknown unit, repeated or unsorted robot ids, centroids outside the

@@ -116,7 +116,7 @@ def integrate(
     x, y = moved.tolist()
     if 0.0 <= x <= 1.0 and 0.0 <= y <= 1.0:
         # No wall touched, the usual case: two float tests instead of numpy's clip and masks,
-        # whose per-call cost is most of a robot's step (false for NaN: the clip path).
+        # whose per-call cost outweighs their arithmetic here (NaN takes the clip path).
         return moved, new_velocity
     new_position = np.clip(moved, 0.0, 1.0)
     outward = ((moved < 0.0) & (new_velocity < 0.0)) | ((moved > 1.0) & (new_velocity > 0.0))
