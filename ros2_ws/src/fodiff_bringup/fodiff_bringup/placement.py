@@ -21,6 +21,7 @@ import sys
 from collections.abc import Mapping, Sequence
 
 from fodiff_core.errors import ParameterError
+from fodiff_ros.environment import environment_choice
 
 PINNING_ENV = "FODIFF_PINNING"
 ROUND_ROBIN = "round-robin"
@@ -34,12 +35,7 @@ def pinning_choice(environ: Mapping[str, str]) -> str:
     Raises:
         ParameterError: the variable names no known placement.
     """
-    choice = environ.get(PINNING_ENV, ROUND_ROBIN)
-    if choice not in PINNINGS:
-        raise ParameterError(
-            f"{PINNING_ENV} = {choice!r}: allowed values are {', '.join(PINNINGS)}"
-        )
-    return choice
+    return environment_choice(environ, PINNING_ENV, PINNINGS)
 
 
 def cpu_plan(nodes: Sequence[str], cpus: Sequence[int]) -> dict[str, int]:

@@ -26,7 +26,7 @@ from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from pathlib import Path
 
-from fodiff_core.errors import ParameterError
+from fodiff_ros.environment import environment_choice
 
 SCHEDULING_ENV = "FODIFF_SCHEDULING"
 BATCH = "batch"
@@ -40,12 +40,19 @@ def scheduling_choice(environ: Mapping[str, str]) -> str:
     Raises:
         ParameterError: the variable names no known policy.
     """
-    choice = environ.get(SCHEDULING_ENV, BATCH)
-    if choice not in POLICIES:
-        raise ParameterError(
-            f"{SCHEDULING_ENV} = {choice!r}: allowed values are {', '.join(POLICIES)}"
-        )
-    return choice
+    return environment_choice(environ, SCHEDULING_ENV, POLICIES)
+
+
+def _batch_wanted(environ: Mapping[str, str]) -> bool:
+    return scheduling_choice(environ) == BATCH and hasattr(os, "SCHED_BATCH")
+
+
+def _to_batch(thread_id: int) -> bool:
+    """Move the thread from the default policy to SCHED_BATCH; False if it has another one."""
+    if os.sched_getscheduler(thread_id) != os.SCHED_OTHER:
+        return False
+    os.sched_setscheduler(thread_id, os.SCHED_BATCH, os.sched_param(0))
+    return True
 
 
 def apply_scheduling(environ: Mapping[str, str] = os.environ) -> int:
@@ -57,15 +64,12 @@ def apply_scheduling(environ: Mapping[str, str] = os.environ) -> int:
     Raises:
         ParameterError: ``FODIFF_SCHEDULING`` names no known policy.
     """
-    if scheduling_choice(environ) == DEFAULT or not hasattr(os, "SCHED_BATCH"):
+    if not _batch_wanted(environ):
         return 0
     moved = 0
     for task in Path("/proc/self/task").iterdir():
-        thread_id = int(task.name)
         try:
-            if os.sched_getscheduler(thread_id) == os.SCHED_OTHER:
-                os.sched_setscheduler(thread_id, os.SCHED_BATCH, os.sched_param(0))
-                moved += 1
+            moved += _to_batch(int(task.name))
         except OSError:  # the thread ended meanwhile
             continue
     return moved
@@ -82,13 +86,7 @@ def batch_thread(environ: Mapping[str, str] = os.environ) -> Iterator[bool]:
         ParameterError: ``FODIFF_SCHEDULING`` names no known policy.
     """
     thread_id = threading.get_native_id()
-    moved = (
-        scheduling_choice(environ) == BATCH
-        and hasattr(os, "SCHED_BATCH")
-        and os.sched_getscheduler(thread_id) == os.SCHED_OTHER
-    )
-    if moved:
-        os.sched_setscheduler(thread_id, os.SCHED_BATCH, os.sched_param(0))
+    moved = _batch_wanted(environ) and _to_batch(thread_id)
     try:
         yield moved
     finally:
