@@ -137,7 +137,7 @@ def footprints(
     The density g itself is ``footprints / grid.node_weights()``.
     """
     xy = np.array(positions, dtype=np.float64).reshape(-1, 2)
-    return SPRAY_SHAPES[shape.kind](grid, shape, xy[:, 0].copy(), xy[:, 1].copy())
+    return SPRAY_SHAPES[shape.kind](grid, shape, xy[:, 0], xy[:, 1])
 
 
 def footprint(grid: Grid, shape: SprayShape, position: tuple[float, float]) -> FloatArray:
