@@ -25,9 +25,9 @@ from fodiff_core.driver import RunResult
 from fodiff_core.scenario import Scenario, scenario_yaml
 from fodiff_core.system import FieldSnapshot
 from fodiff_ros.executors import make_executor
+from fodiff_ros.graph import graph_topics
 from fodiff_ros.local_bus import LocalBus
 from fodiff_ros.lockstep_node import EXIT_INTERRUPTED, LockstepNode
-from fodiff_ros.qos import graph_topics
 from fodiff_ros.runner import bound_cleanup, end_cleanup
 from fodiff_ros.scheduling import batch_thread
 from rclpy.context import Context

@@ -14,6 +14,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from fodiff_ros.graph import Topic
 from fodiff_ros.qos import with_depth
 from fodiff_ros.topics import matching_qos, message_class
 from fodiff_ros.wire import fodiff_typestore
@@ -35,11 +36,11 @@ class RecorderNode(Node):
     def __init__(
         self,
         path: str | Path,
-        topics: Mapping[str, tuple[str, QoSProfile]] | None = None,
+        topics: Mapping[str, Topic] | None = None,
         scenario_yaml: str | None = None,
         **kwargs: Any,
     ) -> None:
-        """Open the bag; subscribe at once to ``topics`` (name -> type, QoS), later to any other.
+        """Open the bag; subscribe at once to ``topics`` (name -> Topic), later to any other.
 
         ``scenario_yaml`` (the run's parameter file) is stored as the bag's custom data
         ``fodiff.scenario``, so that the bag can be read back without knowing the scenario.
@@ -56,8 +57,8 @@ class RecorderNode(Node):
         self.skipped: set[str] = set()
         self.sim_time_ns = 0
         self._raw_subscriptions: list[Any] = []
-        for topic, (type_name, qos) in (topics or {}).items():
-            self._record(topic, type_name, with_depth(qos, RECORDER_DEPTH))
+        for topic in (topics or {}).values():
+            self._record(topic.name, topic.type_name, with_depth(topic.qos, RECORDER_DEPTH))
         self.discover()
         self.create_timer(DISCOVERY_PERIOD, self.discover)
 

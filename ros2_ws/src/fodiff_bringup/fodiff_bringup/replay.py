@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import Any
 
 import rclpy
-from fodiff_ros.qos import graph_topics
+from fodiff_ros.graph import graph_topics
 from fodiff_ros.topics import message_class
 from rclpy.context import Context
 from rclpy.duration import Duration
@@ -62,7 +62,7 @@ def topic_qos(topics: Iterable[str]) -> dict[str, QoSProfile]:
     names = list(topics)
     robots = [int(match.group(1)) for name in names if (match := _ACTUATOR.match(name))]
     known = graph_topics(max(robots, default=-1) + 1)
-    return {name: known[name][1] if name in known else OTHER_TOPICS for name in names}
+    return {name: known[name].qos if name in known else OTHER_TOPICS for name in names}
 
 
 class Player:

@@ -37,17 +37,3 @@ def with_depth(qos: QoSProfile, depth: int) -> QoSProfile:
         durability=qos.durability,
     )
 
-
-def graph_topics(robot_count: int) -> dict[str, tuple[str, QoSProfile]]:
-    """Every topic the fodiff graph publishes: name -> (message type, publisher QoS)."""
-    topics = {
-        "/clock": ("rosgraph_msgs/msg/Clock", LATEST),
-        "/field/state": ("fodiff_msgs/msg/FieldState", LOCKSTEP),
-        "/field/image": ("sensor_msgs/msg/Image", LATEST),
-        "/coverage/state": ("fodiff_msgs/msg/CoverageState", LOCKSTEP),
-        "/coverage/markers": ("visualization_msgs/msg/MarkerArray", LATEST),
-    }
-    for robot_id in range(robot_count):
-        topics[f"/actuator_{robot_id}/state"] = ("fodiff_msgs/msg/ActuatorState", LOCKSTEP)
-        topics[f"/actuator_{robot_id}/spray"] = ("fodiff_msgs/msg/SprayCommand", LOCKSTEP)
-    return topics
