@@ -1,4 +1,5 @@
-"""The lockstep protocol's own cost between processes: DESIGN.md's graph without the numerics.
+"""The lockstep protocol's own cost between processes: the graph of docs/architecture.md,
+without the numerics.
 
 Six processes (field, coordinator, four actuators) exchange the protocol's messages for the
 static scenario's 1500 steps, every message at its step, and nothing else: no numerics, no

@@ -1,4 +1,4 @@
-"""Headless driver: the three step objects wired in DESIGN.md's lockstep order, without DDS.
+"""Headless driver: the three step objects in docs/architecture.md's lockstep order, no DDS.
 
 For each step k: the field reports phi at ``t_k``; the coordinator partitions the sensors
 among the robots' positions at ``t_k``; each actuator computes its control at ``t_k``, emits

@@ -24,7 +24,7 @@ class StepOrderError(FodiffError, RuntimeError):
     """A stepping object was driven out of its order.
 
     It got data for another step, or its calls came in the wrong order (a robot: control at
-    t_k, then advance; the step objects: DESIGN.md's lockstep protocol).
+    t_k, then advance; the step objects: the lockstep protocol of docs/architecture.md).
     """
 
 

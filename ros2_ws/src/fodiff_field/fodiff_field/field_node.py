@@ -1,6 +1,6 @@
 """The field node: owns simulated time and integrates the PDE (eq. 10) in lockstep.
 
-Per step k (DESIGN.md's lockstep protocol): publish ``/clock = t_k`` and FieldState(k); wait
+Per step k (the lockstep protocol of docs/architecture.md): publish ``/clock = t_k`` and FieldState(k); wait
 until every live robot's SprayCommand(k) is in (bounded by ``lockstep.timeout``; a robot that
 misses it is declared lost); apply the sprays and advance to ``t_{k+1}``. Before step 0 it
 waits (bounded) until the coordinator and every expected robot are discovered, so processes

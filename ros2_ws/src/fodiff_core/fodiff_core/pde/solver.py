@@ -45,7 +45,7 @@ class FieldSolver:
 
     Inputs of a step: the point sources at ``t_{k+1}`` (position and strength, implicit);
     the sprays as given to ``advance``, i.e. at the robots' positions at ``t_k`` and with
-    their rate held over the step (the lockstep protocol of DESIGN.md). A Dirichlet node
+    their rate held over the step (the lockstep protocol of docs/architecture.md). A Dirichlet node
     stays at its wall value, so what is injected there is lost. With ``clip_negative`` the
     solved nodes are clipped at 0 before the step is committed to the L1 history, and the
     clipped amount ``-sum(w * min(phi, 0))`` accumulates as ``wasted``.

@@ -19,7 +19,7 @@ IntArray = npt.NDArray[np.intp]
 
 @dataclass(frozen=True)
 class SprayShape:
-    """The shape function g of eq. (10), a free choice of the paper (DESIGN.md).
+    """The shape function g of eq. (10), a free choice of the paper (docs/architecture.md).
 
     Every footprint is normalised so that its discrete integral (node weights) is exactly
     1, also when it is cut by a wall: a spray of rate ``u`` removes ``|u|`` per unit time.

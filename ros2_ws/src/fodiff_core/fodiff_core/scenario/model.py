@@ -1,8 +1,9 @@
 """The typed scenario: field model, source, control settings, gains, coverage, robots, run.
 
 Every field's default is the paper's static scenario (section 5.2); the free choices the
-paper leaves open carry the defaults DESIGN.md fixes. ``Scenario.from_parameters`` reads the
-flat, dotted mapping ROS 2 produces from a ``ros__parameters`` YAML file.
+paper leaves open carry the defaults of docs/architecture.md ("The paper's free choices").
+``Scenario.from_parameters`` reads the flat, dotted mapping ROS 2 produces from a
+``ros__parameters`` YAML file.
 """
 
 from __future__ import annotations

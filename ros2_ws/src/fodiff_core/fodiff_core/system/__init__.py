@@ -1,4 +1,4 @@
-"""The step objects the ROS nodes and the headless driver share (DESIGN.md, lockstep protocol).
+"""The step objects the ROS nodes and the headless driver share (docs/architecture.md).
 
 ``FieldStep`` (field node), ``CoordinatorStep`` (coordinator node) and ``ActuatorStep`` (one
 per actuator node) exchange only the plain snapshots of ``snapshots``, which mirror the
