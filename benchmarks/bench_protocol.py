@@ -41,6 +41,16 @@ from fodiff_core.system.snapshots import frozen_array
 from fodiff_msgs.msg import ActuatorState, CoverageState, FieldState, SprayCommand
 from fodiff_ros import convert, wire
 from fodiff_ros.executors import make_executor
+from fodiff_ros.graph import (
+    ACTUATOR_NODE,
+    COORDINATOR_NODE,
+    COVERAGE_STATE_TOPIC,
+    FIELD_NODE,
+    FIELD_STATE_TOPIC,
+    actuator_state_topic,
+    node_names,
+    spray_topic,
+)
 from fodiff_ros.qos import LOCKSTEP
 from rclpy.executors import Executor
 from rclpy.node import Node
@@ -110,7 +120,7 @@ def field(ends: Endpoints, executor: Executor) -> None:
     """Publish FieldState(k + 1) once every SprayCommand(k) is in; print the stepping time."""
     publish = ends.publisher(
         FieldState,
-        "field/state",
+        FIELD_STATE_TOPIC,
         lambda k: convert.field_state_msg(
             FieldSnapshot(
                 step=k,
@@ -145,14 +155,14 @@ def field(ends: Endpoints, executor: Executor) -> None:
     for i in range(ROBOTS):
         ends.subscribe(
             SprayCommand,
-            f"actuator_{i}/spray",
+            spray_topic(i),
             lambda m, i=i: convert.spray_command_data(m, i),
             on_spray,
         )
     node = ends.node
     deadline = time.monotonic() + 60.0
-    while node.count_subscribers("field/state") < 1 or not all(
-        node.count_publishers(f"actuator_{i}/spray") for i in range(ROBOTS)
+    while node.count_subscribers(FIELD_STATE_TOPIC) < 1 or not all(
+        node.count_publishers(spray_topic(i)) for i in range(ROBOTS)
     ):
         executor.spin_once(timeout_sec=0.05)
         if time.monotonic() > deadline:
@@ -166,7 +176,7 @@ def coordinator(ends: Endpoints) -> None:
     """Publish CoverageState(k) once FieldState(k) and every ActuatorState(k) are in."""
     publish = ends.publisher(
         CoverageState,
-        "coverage/state",
+        COVERAGE_STATE_TOPIC,
         lambda k: convert.coverage_state_msg(
             CoverageSnapshot(step=k, t=k * DT, refreshed=False, unit="nodal", cells=CELLS), DT_NS
         ),
@@ -188,12 +198,12 @@ def coordinator(ends: Endpoints) -> None:
         ready(step)
 
     ends.subscribe(
-        FieldState, "field/state", lambda m: convert.field_snapshot(m, 30, 30, DT), on_field
+        FieldState, FIELD_STATE_TOPIC, lambda m: convert.field_snapshot(m, 30, 30, DT), on_field
     )
     for i in range(ROBOTS):
         ends.subscribe(
             ActuatorState,
-            f"actuator_{i}/state",
+            actuator_state_topic(i),
             lambda m, i=i: convert.actuator_snapshot(m, i),
             on_state,
         )
@@ -201,17 +211,16 @@ def coordinator(ends: Endpoints) -> None:
 
 def actuator(ends: Endpoints, robot: int) -> None:
     """On CoverageState(k): SprayCommand(k), then ActuatorState(k + 1)."""
-    topic = f"actuator_{robot}"
     spray = ends.publisher(
         SprayCommand,
-        f"{topic}/spray",
+        spray_topic(robot),
         lambda k: convert.spray_command_msg(
             SprayCommandData(step=k, robot_id=robot, position=(0.5, 0.5), rate=-0.1), DT_NS
         ),
     )
     send_state = ends.publisher(
         ActuatorState,
-        f"{topic}/state",
+        actuator_state_topic(robot),
         lambda k: convert.actuator_state_msg(
             ActuatorSnapshot(
                 step=k, robot_id=robot, position=(0.5, 0.5), velocity=(0.0, 0.0), sprayed=0.0
@@ -229,7 +238,7 @@ def actuator(ends: Endpoints, robot: int) -> None:
 
     ends.subscribe(
         CoverageState,
-        "coverage/state",
+        COVERAGE_STATE_TOPIC,
         lambda m: convert.coverage_snapshot(m, DT, robot),
         on_coverage,
     )
@@ -243,12 +252,12 @@ def role(name: str, mode: str) -> None:
     executor = make_executor()
     executor.add_node(node)
     ends = Endpoints(node, mode)
-    if name == "field":
+    if name == FIELD_NODE:
         field(ends, executor)
-    elif name == "coordinator":
+    elif name == COORDINATOR_NODE:
         coordinator(ends)
     else:
-        actuator(ends, int(name.removeprefix("actuator_")))
+        actuator(ends, int(name.removeprefix(f"{ACTUATOR_NODE}_")))
     while not ends.done:
         executor.spin_once(timeout_sec=0.5)
     time.sleep(0.5)  # the last messages still reach their subscribers
@@ -257,12 +266,12 @@ def role(name: str, mode: str) -> None:
 def run_graph(mode: str, domain: int) -> float:
     """Start the six processes in ``mode``; return the field's stepping time in seconds."""
     env = {**os.environ, "ROS_DOMAIN_ID": str(domain), "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
-    names = ["field", "coordinator", *(f"actuator_{i}" for i in range(ROBOTS))]
+    names = node_names(range(ROBOTS))
     processes = [
         subprocess.Popen(
             [sys.executable, __file__, "--role", name, "--mode", mode],
             env=env,
-            stdout=subprocess.PIPE if name == "field" else subprocess.DEVNULL,
+            stdout=subprocess.PIPE if name == FIELD_NODE else subprocess.DEVNULL,
             text=True,
         )
         for name in names

@@ -2,8 +2,8 @@
 
 "one process" hands snapshots between the nodes on the local bus (the default); "one process,
 DDS" sends them over DDS as between processes, to show what the bus saves. "processes" is one
-process per node, whose threads run under SCHED_BATCH (``fodiff_ros.scheduling``), each
-process bound to one CPU (``fodiff_bringup.placement``); "processes, default scheduling" keeps
+process per node, whose threads run under SCHED_BATCH (``fodiff_ros.tuning``), each
+process bound to one CPU (``fodiff_ros.tuning``); "processes, default scheduling" keeps
 the system's policy in them, to show what SCHED_BATCH saves, and "processes, unbound" leaves
 their placement to the system, to show what the binding saves.
 
@@ -32,11 +32,10 @@ from typing import Any
 from unittest import mock
 
 from fodiff_bringup.launch import Outcome, run_in_process, run_processes
-from fodiff_bringup.placement import NONE, PINNING_ENV
 from fodiff_core import driver
 from fodiff_core.scenario import Scenario, preset
 from fodiff_core.system import FieldSnapshot
-from fodiff_ros.scheduling import DEFAULT, SCHEDULING_ENV
+from fodiff_ros.tuning import DEFAULT, NONE, PINNING_ENV, SCHEDULING_ENV
 
 ONE_PROCESS_TARGET = 2.0  # real-time factor
 PROCESSES_TARGET = 1.0

@@ -7,7 +7,7 @@ import textwrap
 from pathlib import Path
 
 import pytest
-from fodiff_ros.fastdds import PROFILE, PROFILES_ENV, WORKING_DIRECTORY_PROFILE, use_fodiff_profile
+from fodiff_ros.tuning import PROFILE, PROFILES_ENV, WORKING_DIRECTORY_PROFILE, use_fodiff_profile
 from fodiff_testing.processes import run_python
 
 pytestmark = pytest.mark.ros

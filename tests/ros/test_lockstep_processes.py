@@ -9,14 +9,15 @@ from typing import Any, TypeVar
 
 import pytest
 from fodiff_bringup.launch import run_processes
-from fodiff_bringup.placement import cpu_plan
+from fodiff_ros.graph import actuator_node, node_names
+from fodiff_ros.tuning import cpu_plan
 from fodiff_testing.processes import process_table
 from fodiff_testing.runs import assert_identical, headless, short
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
-ACTUATORS = [f"actuator_{i}" for i in range(4)]
-NODES = ["field", "coordinator", *ACTUATORS]  # lockstep order
+ACTUATORS = [actuator_node(i) for i in range(4)]
+NODES = node_names(range(4))  # lockstep order
 T = TypeVar("T")
 
 
@@ -58,7 +59,7 @@ def test_processes_started_field_first_equal_headless_driver() -> None:
 
     outcome = run_processes(
         short("static"),
-        order=["field", "coordinator", *ACTUATORS],
+        order=NODES,
         start_delay=0.3,
         wall_timeout=180.0,
         progress=look_at_the_nodes,
@@ -79,7 +80,7 @@ def test_processes_started_field_first_equal_headless_driver() -> None:
 def test_processes_started_actuators_first_equal_headless_driver() -> None:
     outcome = run_processes(
         short("moving"),
-        order=[*ACTUATORS, "coordinator", "field"],
+        order=NODES[::-1],
         start_delay=0.3,
         wall_timeout=180.0,
     )

@@ -12,6 +12,14 @@ from fodiff_bringup.bag import messages, read_run, records
 from fodiff_bringup.launch import run_in_process
 from fodiff_core import driver
 from fodiff_msgs.msg import CoverageState, FieldState, SprayCommand
+from fodiff_ros.graph import (
+    COORDINATOR_NODE,
+    COVERAGE_STATE_TOPIC,
+    FIELD_NODE,
+    FIELD_STATE_TOPIC,
+    actuator_node,
+    spray_topic,
+)
 from fodiff_ros.qos import LOCKSTEP
 from fodiff_testing.runs import assert_identical, headless, short
 from rclpy.context import Context
@@ -29,9 +37,9 @@ class HostilePeer(Node):
 
     def __init__(self, context: Context) -> None:
         super().__init__("hostile_peer", context=context)
-        self.sprays = self.create_publisher(SprayCommand, "actuator_0/spray", LOCKSTEP)
-        self.fields = self.create_publisher(FieldState, "field/state", LOCKSTEP)
-        self.coverage = self.create_publisher(CoverageState, "coverage/state", LOCKSTEP)
+        self.sprays = self.create_publisher(SprayCommand, spray_topic(0), LOCKSTEP)
+        self.fields = self.create_publisher(FieldState, FIELD_STATE_TOPIC, LOCKSTEP)
+        self.coverage = self.create_publisher(CoverageState, COVERAGE_STATE_TOPIC, LOCKSTEP)
         self.sent = 0
         self.create_timer(0.003, self._attack)
 
@@ -69,9 +77,9 @@ def test_hostile_messages_are_rejected_counted_and_change_nothing(tmp_path: Path
     assert outcome.complete, outcome.failures
     assert outcome.failures == []
     assert peers[0].sent > 20
-    assert outcome.rejected["field"] > 0  # the sprays
-    assert outcome.rejected["coordinator"] > 0  # the fields
-    assert all(outcome.rejected[f"actuator_{i}"] > 0 for i in range(4))  # the coverage
+    assert outcome.rejected[FIELD_NODE] > 0  # the sprays
+    assert outcome.rejected[COORDINATOR_NODE] > 0  # the fields
+    assert all(outcome.rejected[actuator_node(i)] > 0 for i in range(4))  # the coverage
     assert_identical(outcome.result, headless("static"))
     # The bag kept recording through the attack and still replays into the same run.
     assert_identical(read_run(bag, short("static")), headless("static"))
@@ -102,7 +110,7 @@ def test_realtime_factor_paces_the_field_without_changing_the_numbers() -> None:
         short("static"),
         node_options={"realtime_factor": 1.0},
         wall_timeout=120.0,
-        on_built=lambda graph: fields.extend(n for n in graph if n.get_name() == "field"),
+        on_built=lambda graph: fields.extend(n for n in graph if n.get_name() == FIELD_NODE),
     )
     assert outcome.complete, outcome.failures
     assert_identical(outcome.result, headless("static"))

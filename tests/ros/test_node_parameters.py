@@ -12,6 +12,7 @@ from typing import Any
 import pytest
 from fodiff_actuator.actuator_node import ActuatorNode
 from fodiff_field.field_node import FieldNode
+from fodiff_ros.graph import actuator_state_topic, spray_topic
 from fodiff_testing.processes import SCRIPTS, STATIC_YAML, run_script, stop
 from rcl_interfaces.msg import ParameterType
 from rclpy.parameter import Parameter
@@ -97,7 +98,7 @@ def test_an_actuator_offers_its_spray_topic_only_once_it_has_announced(
     )
     try:
         assert node.announced == bool(offered)
-        assert node.count_publishers("actuator_0/state") == 1
-        assert node.count_publishers("actuator_0/spray") == offered
+        assert node.count_publishers(actuator_state_topic(0)) == 1
+        assert node.count_publishers(spray_topic(0)) == offered
     finally:
         node.destroy_node()

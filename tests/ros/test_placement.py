@@ -5,19 +5,20 @@ from __future__ import annotations
 import os
 
 import pytest
-from fodiff_bringup.placement import (
+from fodiff_ros.errors import TuningError
+from fodiff_ros.graph import node_names
+from fodiff_ros.tuning import (
     NONE,
     PINNING_ENV,
     ROUND_ROBIN,
+    Tuning,
     bind,
     cpu_plan,
     node_cpus,
-    pinning_choice,
 )
-from fodiff_core.errors import ParameterError
 from fodiff_testing.processes import run_script
 
-NODES = ["field", "coordinator", "actuator_0", "actuator_1", "actuator_2", "actuator_3"]
+NODES = node_names(range(4))
 
 
 def test_two_cpus_put_the_serial_phases_apart_and_split_the_robots() -> None:
@@ -34,16 +35,17 @@ def test_two_cpus_put_the_serial_phases_apart_and_split_the_robots() -> None:
 def test_enough_cpus_give_every_node_its_own_and_one_cpu_takes_all() -> None:
     assert sorted(cpu_plan(NODES, range(2, 10)).values()) == [2, 3, 4, 5, 6, 7]
     assert set(cpu_plan(NODES, [5]).values()) == {5}
-    with pytest.raises(ParameterError, match="at least one CPU"):
+    with pytest.raises(TuningError, match="at least one CPU"):
         cpu_plan(NODES, [])
 
 
 def test_the_environment_chooses_round_robin_by_default_or_none() -> None:
-    assert pinning_choice({}) == ROUND_ROBIN
-    assert node_cpus(NODES, {PINNING_ENV: NONE}) == {}
-    assert node_cpus(NODES, {}) == cpu_plan(NODES, sorted(os.sched_getaffinity(0)))
-    with pytest.raises(ParameterError, match=f"{PINNING_ENV} = 'all'.*round-robin, none"):
-        pinning_choice({PINNING_ENV: "all"})
+    assert Tuning.from_environment({}).pinning == ROUND_ROBIN
+    assert node_cpus(NODES, Tuning.from_environment({PINNING_ENV: NONE})) == {}
+    default = Tuning.from_environment({})
+    assert node_cpus(NODES, default) == cpu_plan(NODES, sorted(os.sched_getaffinity(0)))
+    with pytest.raises(TuningError, match=f"{PINNING_ENV} = 'all'.*round-robin, none"):
+        Tuning.from_environment({PINNING_ENV: "all"})
 
 
 def test_a_refused_binding_warns_and_leaves_the_process_as_it_was(

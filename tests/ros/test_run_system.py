@@ -12,6 +12,7 @@ from pathlib import Path
 
 import pytest
 from fodiff_bringup.bag import messages, read_run
+from fodiff_ros.graph import FIELD_STATE_TOPIC
 from fodiff_testing.processes import SCRIPTS, process_table, run_script
 from fodiff_testing.runs import SHORT_DURATION, assert_identical, headless, short
 
@@ -114,7 +115,7 @@ def test_ctrl_c_stops_every_node_and_keeps_the_bag_whole(tmp_path: Path, layout:
     amounts = {
         message.step: message.amount
         for topic, _, message in messages(bag)
-        if topic == "/field/state"
+        if topic == FIELD_STATE_TOPIC
     }
     reference = headless("static")
     assert len(amounts) >= 200

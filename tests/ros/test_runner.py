@@ -10,6 +10,7 @@ import textwrap
 from typing import Any
 
 import pytest
+from fodiff_ros.graph import FIELD_NODE
 from fodiff_ros.lockstep_node import EXIT_INTERRUPTED
 from fodiff_testing.processes import SCRIPTS, STATIC_YAML, run_python, stop
 from fodiff_testing.waiting import spin_until
@@ -89,7 +90,7 @@ def test_ctrl_c_ends_a_node_process_with_code_130(rclpy_context: Any) -> None:
     )
     try:
         # the node is up (it waits for the coordinator and the robots, which never come)
-        assert spin_until(executor, lambda: "field" in watcher.get_node_names(), timeout=60.0)
+        assert spin_until(executor, lambda: FIELD_NODE in watcher.get_node_names(), timeout=60.0)
         field.send_signal(signal.SIGINT)
         field.wait(timeout=30.0)
     finally:

@@ -11,8 +11,8 @@ from collections.abc import Callable
 from typing import Any
 
 import pytest
-from fodiff_core.errors import ParameterError
-from fodiff_ros.scheduling import SCHEDULING_ENV, batch_thread, scheduling_choice
+from fodiff_ros.errors import TuningError
+from fodiff_ros.tuning import SCHEDULING_ENV, Tuning, batch_thread
 from fodiff_testing.processes import run_python, run_script
 
 pytestmark = [
@@ -26,7 +26,7 @@ pytestmark = [
 PROBE = textwrap.dedent(
     """
     import json, os, threading
-    from fodiff_ros.scheduling import apply_scheduling
+    from fodiff_ros.tuning import Tuning, apply_scheduling
 
     def policy_of_a_new_thread():
         seen = []
@@ -51,7 +51,7 @@ PROBE = textwrap.dedent(
     for thread in threads:
         thread.start()
     ready.wait()
-    moved = apply_scheduling()
+    moved = apply_scheduling(Tuning.from_environment())
     others = set()
     for task in os.listdir("/proc/self/task"):
         if int(task) != ids["idle"]:
@@ -108,8 +108,8 @@ def test_default_keeps_the_system_policy() -> None:
 
 @pytest.mark.parametrize("value", ["", "BATCH", "fifo"])
 def test_an_unknown_policy_is_refused_naming_the_variable(value: str) -> None:
-    with pytest.raises(ParameterError, match=f"{SCHEDULING_ENV} = '{value}'.*batch, default"):
-        scheduling_choice({SCHEDULING_ENV: value})
+    with pytest.raises(TuningError, match=f"{SCHEDULING_ENV} = '{value}'.*batch, default"):
+        Tuning.from_environment({SCHEDULING_ENV: value})
 
 
 def test_a_node_process_with_an_unknown_policy_exits_with_code_2(
@@ -136,7 +136,7 @@ def _batch_thread_report(environ: dict[str, str], policy: int | None = None) -> 
     def work() -> Any:
         if policy is not None:
             os.sched_setscheduler(0, policy, os.sched_param(0))
-        with batch_thread(environ) as moved:
+        with batch_thread(Tuning.from_environment(environ)) as moved:
             inside = os.sched_getscheduler(0)
             started_inside = _in_a_new_thread(lambda: os.sched_getscheduler(0))
         return moved, inside, started_inside, os.sched_getscheduler(0)
@@ -154,7 +154,7 @@ def test_batch_thread_changes_nothing_with_default_scheduling_or_another_policy(
     assert _batch_thread_report({SCHEDULING_ENV: "default"}) == (False, other, other, other)
     assert _batch_thread_report({}, policy=idle) == (False, idle, idle, idle)
     with (
-        pytest.raises(ParameterError, match=f"{SCHEDULING_ENV} = 'fifo'"),
-        batch_thread({SCHEDULING_ENV: "fifo"}),
+        pytest.raises(TuningError, match=f"{SCHEDULING_ENV} = 'fifo'"),
+        batch_thread(Tuning.from_environment({SCHEDULING_ENV: "fifo"})),
     ):
         pass

@@ -13,6 +13,7 @@ from fodiff_bringup.message_yaml import echo_text, message_to_yaml
 from fodiff_core import driver
 from fodiff_core.scenario import preset
 from fodiff_msgs.msg import CoverageState, FieldState, RobotCell
+from fodiff_ros.graph import COVERAGE_STATE_TOPIC, FIELD_STATE_TOPIC
 from fodiff_testing.processes import SCRIPTS, run_script
 from geometry_msgs.msg import Point
 from tools_support import PROCESS_TIMEOUT, Recorded
@@ -97,12 +98,12 @@ def test_coverage_state_yaml_nests_cells_and_cuts_long_lists() -> None:
 
 def test_echo_of_a_bag_prints_its_messages_in_order(recorded: Recorded) -> None:
     completed = run_script(
-        "echo.py", "/coverage/state", "--bag", str(recorded.bag), "--no-arr",
+        "echo.py", COVERAGE_STATE_TOPIC, "--bag", str(recorded.bag), "--no-arr",
         timeout=PROCESS_TIMEOUT,
     )
     assert completed.returncode == 0, completed.stderr
     documents = parse_echo(completed.stdout)
-    expected = [m for topic, _, m in messages(recorded.bag) if topic == "/coverage/state"]
+    expected = [m for topic, _, m in messages(recorded.bag) if topic == COVERAGE_STATE_TOPIC]
     assert [d["step"] for d in documents] == [m.step for m in expected]
     assert [d["centroids_refreshed"] for d in documents] == [
         m.centroids_refreshed for m in expected
@@ -131,7 +132,7 @@ def test_echo_once_prints_a_live_field_state_with_the_runs_numbers() -> None:
     )
     try:
         completed = run_script(
-            "echo.py", "/field/state", "--once", "--timeout", "20", timeout=PROCESS_TIMEOUT
+            "echo.py", FIELD_STATE_TOPIC, "--once", "--timeout", "20", timeout=PROCESS_TIMEOUT
         )
     finally:
         if graph.poll() is None:

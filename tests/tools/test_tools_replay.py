@@ -12,6 +12,7 @@ import numpy as np
 from fodiff_bringup.bag import messages
 from fodiff_bringup.replay import OTHER_TOPICS, replay, topic_qos
 from fodiff_msgs.msg import CoverageState, FieldState
+from fodiff_ros.graph import CLOCK_TOPIC, COVERAGE_STATE_TOPIC, FIELD_STATE_TOPIC, spray_topic
 from fodiff_ros.qos import LOCKSTEP, with_depth
 from fodiff_testing.processes import SCRIPTS, stop
 from fodiff_testing.waiting import spin_until
@@ -23,10 +24,10 @@ from tools_support import PROCESS_TIMEOUT, Recorded
 
 
 def test_replay_gives_lockstep_topics_the_graphs_transient_local_qos() -> None:
-    qos = topic_qos(["/clock", "/field/state", "/actuator_5/spray", "/other"])
-    assert qos["/field/state"] == LOCKSTEP
-    assert qos["/actuator_5/spray"].durability == DurabilityPolicy.TRANSIENT_LOCAL
-    assert qos["/clock"].durability == DurabilityPolicy.VOLATILE
+    qos = topic_qos([CLOCK_TOPIC, FIELD_STATE_TOPIC, spray_topic(5), "/other"])
+    assert qos[FIELD_STATE_TOPIC] == LOCKSTEP
+    assert qos[spray_topic(5)].durability == DurabilityPolicy.TRANSIENT_LOCAL
+    assert qos[CLOCK_TOPIC].durability == DurabilityPolicy.VOLATILE
     assert qos["/other"] == OTHER_TOPICS
 
 
@@ -34,25 +35,26 @@ def test_replay_republishes_every_field_state_and_clock_of_the_bag(
     recorded: Recorded, rclpy_context: Any
 ) -> None:
     expected = {
-        m.step: m for topic, _, m in messages(recorded.bag) if topic == "/field/state"
+        m.step: m for topic, _, m in messages(recorded.bag) if topic == FIELD_STATE_TOPIC
     }
-    clocks = [m.clock for topic, _, m in messages(recorded.bag) if topic == "/clock"]
+    clocks = [m.clock for topic, _, m in messages(recorded.bag) if topic == CLOCK_TOPIC]
     node = Node("replay_listener", context=rclpy_context)
     executor = SingleThreadedExecutor(context=rclpy_context)
     executor.add_node(node)
     fields: list[FieldState] = []
     ticks: list[Clock] = []
-    node.create_subscription(FieldState, "/field/state", fields.append, with_depth(LOCKSTEP, 2000))
+    deep = with_depth(LOCKSTEP, 2000)
+    node.create_subscription(FieldState, FIELD_STATE_TOPIC, fields.append, deep)
     node.create_subscription(
         Clock,
-        "/clock",
+        CLOCK_TOPIC,
         ticks.append,
         QoSProfile(depth=2000, reliability=ReliabilityPolicy.RELIABLE),
     )
     player = subprocess.Popen(
         [
             sys.executable, str(SCRIPTS / "replay.py"), str(recorded.bag), "--rate", "4",
-            "--wait-for", "/field/state", "/clock", "--wait-timeout", "20",
+            "--wait-for", FIELD_STATE_TOPIC, CLOCK_TOPIC, "--wait-timeout", "20",
         ],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
@@ -88,7 +90,7 @@ def test_replay_republishes_every_field_state_and_clock_of_the_bag(
 def test_replay_plays_only_the_chosen_topics_and_the_clock(
     recorded: Recorded, rclpy_context: Any
 ) -> None:
-    counts = {"/field/state": 0, "/coverage/state": 0, "/clock": 0}
+    counts = {FIELD_STATE_TOPIC: 0, COVERAGE_STATE_TOPIC: 0, CLOCK_TOPIC: 0}
     in_bag = dict.fromkeys(counts, 0)
     for topic, _, _ in messages(recorded.bag):
         if topic in in_bag:
@@ -99,27 +101,27 @@ def test_replay_plays_only_the_chosen_topics_and_the_clock(
     deep = with_depth(LOCKSTEP, 2000)
     volatile = QoSProfile(depth=2000, reliability=ReliabilityPolicy.RELIABLE)
     for topic, kind, qos in (
-        ("/field/state", FieldState, deep),
-        ("/coverage/state", CoverageState, deep),
-        ("/clock", Clock, volatile),
+        (FIELD_STATE_TOPIC, FieldState, deep),
+        (COVERAGE_STATE_TOPIC, CoverageState, deep),
+        (CLOCK_TOPIC, Clock, volatile),
     ):
         node.create_subscription(kind, topic, partial(_count, counts, topic), qos)
     try:
         code = replay(
             recorded.bag,
             rate=0.0,
-            topics=["/coverage/state"],
-            wait_for=["/coverage/state", "/clock"],
+            topics=[COVERAGE_STATE_TOPIC],
+            wait_for=[COVERAGE_STATE_TOPIC, CLOCK_TOPIC],
             wait_timeout=20.0,
             context=rclpy_context,
         )  # returns once the subscribers acknowledged every message
-        spin_until(executor, lambda: counts["/coverage/state"] >= in_bag["/coverage/state"])
-        spin_until(executor, lambda: counts["/clock"] >= in_bag["/clock"])
+        spin_until(executor, lambda: counts[COVERAGE_STATE_TOPIC] >= in_bag[COVERAGE_STATE_TOPIC])
+        spin_until(executor, lambda: counts[CLOCK_TOPIC] >= in_bag[CLOCK_TOPIC])
     finally:
         executor.shutdown()
         node.destroy_node()
     assert code == 0
-    assert counts == {**in_bag, "/field/state": 0}
+    assert counts == {**in_bag, FIELD_STATE_TOPIC: 0}
 
 
 def _count(counts: dict[str, int], topic: str, _message: Any) -> None:
@@ -131,7 +133,7 @@ def test_replay_stops_cleanly_on_ctrl_c(recorded: Recorded, rclpy_context: Any) 
     executor = SingleThreadedExecutor(context=rclpy_context)
     executor.add_node(node)
     fields: list[FieldState] = []
-    node.create_subscription(FieldState, "/field/state", fields.append, LOCKSTEP)
+    node.create_subscription(FieldState, FIELD_STATE_TOPIC, fields.append, LOCKSTEP)
     player = subprocess.Popen(
         [sys.executable, str(SCRIPTS / "replay.py"), str(recorded.bag), "--loop", "--rate", "1"],
         stdout=subprocess.PIPE,

@@ -23,6 +23,13 @@ from fodiff_ros.convert import (
     step_nanoseconds,
 )
 from fodiff_ros.errors import MessageError
+from fodiff_ros.graph import (
+    ACTUATOR_NODE,
+    COVERAGE_STATE_TOPIC,
+    actuator_node,
+    actuator_state_topic,
+    spray_topic,
+)
 from fodiff_ros.lockstep_node import (
     COVERAGE_WAIT,
     EXIT_BAD_PARAMETER,
@@ -93,7 +100,8 @@ class ActuatorNode(LockstepNode):
     def __init__(self, **kwargs: Any) -> None:
         # The node name carries the robot id; read it before the node exists.
         robot_id = _robot_id_override(kwargs)
-        super().__init__(f"actuator_{robot_id}" if robot_id is not None else "actuator", **kwargs)
+        name = actuator_node(robot_id) if robot_id is not None else ACTUATOR_NODE
+        super().__init__(name, **kwargs)
         scenario = declare_scenario(self)
         options = declare(self, OPTIONS)
         self.robot_id = int(options[ROBOT_ID_SPEC.name])
@@ -107,13 +115,13 @@ class ActuatorNode(LockstepNode):
         self.core = ActuatorStep(self.scenario, self.robot_id)
         self.dt_ns = step_nanoseconds(self.scenario.field.dt)
         self.last_step = self.scenario.n_steps
-        self.state_topic = f"actuator_{self.robot_id}/state"
+        self.state_topic = actuator_state_topic(self.robot_id)
         self.state_publisher = self.create_publisher(ActuatorState, self.state_topic, LOCKSTEP)
         # Created when the robot announces itself, after the duplicate check (see _announce).
         self.spray_publisher: Publisher[SprayCommand] | None = None
         self.listen(
             CoverageState,
-            "coverage/state",
+            COVERAGE_STATE_TOPIC,
             LOCKSTEP,
             self._on_coverage,
             coverage_snapshot,
@@ -134,7 +142,7 @@ class ActuatorNode(LockstepNode):
         # robot that had it while still checking for a duplicate id (a second) stalled step 0
         # until it announced ActuatorState(0), which the coordinator needs.
         self.spray_publisher = self.create_publisher(
-            SprayCommand, f"actuator_{self.robot_id}/spray", LOCKSTEP
+            SprayCommand, spray_topic(self.robot_id), LOCKSTEP
         )
         self.progressed()
         self._send_state(self.core.state())
@@ -149,7 +157,8 @@ class ActuatorNode(LockstepNode):
         step = self.core.step
         if coverage.step != step:
             if coverage.step > step:
-                self.reject("coverage/state", MessageError(f"step {coverage.step} while at {step}"))
+                error = MessageError(f"step {coverage.step} while at {step}")
+                self.reject(COVERAGE_STATE_TOPIC, error)
             return
         self.start_stepping()
         try:

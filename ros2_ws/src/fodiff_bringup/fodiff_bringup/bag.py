@@ -21,7 +21,13 @@ from fodiff_ros.convert import (
     spray_command_data,
 )
 from fodiff_ros.errors import MessageError
-from fodiff_ros.topics import message_class
+from fodiff_ros.graph import (
+    COVERAGE_STATE_TOPIC,
+    FIELD_STATE_TOPIC,
+    actuator_of_topic,
+    spray_topic,
+)
+from fodiff_ros.introspection import message_class
 from fodiff_ros.wire import decode
 from rclpy.serialization import deserialize_message
 from rosbags.rosbag2 import Reader
@@ -72,8 +78,7 @@ def read_run(path: str | Path, scenario: Scenario) -> RunResult:
     steps = StepAssembler(scenario)
     types = topic_types(path)
     for topic, _, data in records(path):
-        parts = topic.strip("/").split("/")
-        add = _adder(steps, scenario, parts)
+        add = _adder(steps, scenario, topic)
         if add is not None:
             with contextlib.suppress(MessageError):
                 add(decode(data, types[topic]))
@@ -81,18 +86,18 @@ def read_run(path: str | Path, scenario: Scenario) -> RunResult:
 
 
 def _adder(
-    steps: StepAssembler, scenario: Scenario, parts: list[str]
+    steps: StepAssembler, scenario: Scenario, topic: str
 ) -> Callable[[Any], None] | None:
-    """What takes a message of the topic ``parts`` into ``steps`` (None: not needed)."""
+    """What takes a message of ``topic`` into ``steps`` (None: not needed)."""
     settings = scenario.field
-    if parts == ["field", "state"]:
+    if topic == FIELD_STATE_TOPIC:
         return lambda message: steps.add_field(
             field_snapshot(message, settings.nx, settings.ny, settings.dt)
         )
-    if parts == ["coverage", "state"]:
+    if topic == COVERAGE_STATE_TOPIC:
         return lambda message: steps.add_coverage(coverage_snapshot(message, settings.dt))
-    if len(parts) == 2 and parts[0].startswith("actuator_") and parts[1] == "spray":
+    robot_id = actuator_of_topic(topic)
+    if robot_id is not None and topic == spray_topic(robot_id):
         # the robots' states are not needed: their positions come with the commands
-        robot_id = int(parts[0].removeprefix("actuator_"))
         return lambda message: steps.add_command(spray_command_data(message, robot_id))
     return None

@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 import rclpy
-from fodiff_ros.topics import matching_qos, message_class
+from fodiff_ros.introspection import matching_qos, message_class
 from rclpy.context import Context
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node

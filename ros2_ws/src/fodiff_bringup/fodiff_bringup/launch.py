@@ -25,11 +25,11 @@ from fodiff_core.driver import RunResult
 from fodiff_core.scenario import Scenario, scenario_yaml
 from fodiff_core.system import FieldSnapshot
 from fodiff_ros.executors import make_executor
-from fodiff_ros.graph import graph_topics
+from fodiff_ros.graph import graph_topics, node_names
 from fodiff_ros.local_bus import LocalBus
 from fodiff_ros.lockstep_node import EXIT_INTERRUPTED, LockstepNode
 from fodiff_ros.runner import bound_cleanup, end_cleanup
-from fodiff_ros.scheduling import batch_thread
+from fodiff_ros.tuning import Tuning, batch_thread, bind, node_cpus
 from rclpy.context import Context
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
@@ -37,7 +37,6 @@ from rclpy.task import Future
 
 from fodiff_bringup.graph import build_nodes
 from fodiff_bringup.monitor import MonitorNode
-from fodiff_bringup.placement import bind, node_cpus
 from fodiff_bringup.recorder import RecorderNode
 
 Progress = Callable[[FieldSnapshot], None]
@@ -256,11 +255,6 @@ def run_in_process(
         session.close()
 
 
-def node_names(robots: Sequence[int]) -> list[str]:
-    """The node names of a graph with ``robots``, in lockstep order."""
-    return ["field", "coordinator", *(f"actuator_{robot_id}" for robot_id in robots)]
-
-
 def node_commands(
     parameter_file: Path,
     robots: Sequence[int],
@@ -301,13 +295,14 @@ def run_processes(
     order: Sequence[str] | None = None,
     start_delay: float = 0.0,
     metrics_only: bool = False,
+    tuning: Tuning | None = None,
 ) -> Outcome:
     """Every node in its own process (through the entry scripts), monitored from here.
 
-    Each node process is bound to one CPU (``fodiff_bringup.placement``; ``FODIFF_PINNING=none``
-    leaves the placement to the system). While the graph runs, this thread and the Fast DDS
-    threads of the monitor run under SCHED_BATCH as the nodes do (``fodiff_ros.scheduling``;
-    ``FODIFF_SCHEDULING=default`` keeps the system's policy).
+    Each node process is bound to one CPU (``FODIFF_PINNING=none`` leaves the placement to the
+    system). While the graph runs, this thread and the Fast DDS threads of the monitor run
+    under SCHED_BATCH as the nodes do (``FODIFF_SCHEDULING=default`` keeps the system's
+    policy). Both are ``fodiff_ros.tuning``.
 
     Args:
         scenario: What to run; it reaches the processes as a parameter file.
@@ -322,16 +317,18 @@ def run_processes(
             field's metrics (all the tables and the summary need), and NaN in the robots'
             positions, centroids and spray rates; the bag, if any, still holds every topic.
             Each topic the monitor listens to costs its publisher a delivery a step.
+        tuning: The process tuning (default: read from the environment).
 
     Raises:
         KeyboardInterrupt: Ctrl-C, here or in a node (which then exits with code 130); every
             node is stopped and the bag closed first.
-        ParameterError: ``FODIFF_PINNING`` or ``FODIFF_SCHEDULING`` names no known choice
+        TuningError: ``FODIFF_PINNING`` or ``FODIFF_SCHEDULING`` names no known choice
             (before anything starts).
     """
     started = time.monotonic()
-    cpus = node_cpus(node_names(range(scenario.robots.count)))
-    with tempfile.TemporaryDirectory(prefix="fodiff-") as scratch, batch_thread():
+    tuning = Tuning.from_environment() if tuning is None else tuning
+    cpus = node_cpus(node_names(range(scenario.robots.count)), tuning)
+    with tempfile.TemporaryDirectory(prefix="fodiff-") as scratch, batch_thread(tuning):
         parameter_file = Path(scratch) / "scenario.yaml"
         parameter_file.write_text(scenario_yaml(scenario), encoding="utf-8")
         session = _Session(

@@ -19,6 +19,12 @@ from fodiff_ros.convert import (
     field_snapshot,
     spray_command_data,
 )
+from fodiff_ros.graph import (
+    COVERAGE_STATE_TOPIC,
+    FIELD_STATE_TOPIC,
+    MONITOR_NODE,
+    spray_topic,
+)
 from fodiff_ros.lockstep_node import LockstepNode
 from fodiff_ros.qos import LOCKSTEP, with_depth
 
@@ -111,7 +117,7 @@ class MonitorNode(LockstepNode):
         metrics_only: bool = False,
         **kwargs: Any,
     ) -> None:
-        super().__init__("fodiff_monitor", **kwargs)
+        super().__init__(MONITOR_NODE, **kwargs)
         self.scenario = scenario
         self.steps = StepAssembler(scenario, metrics_only=metrics_only)
         self.progress = progress
@@ -119,7 +125,7 @@ class MonitorNode(LockstepNode):
         settings = scenario.field
         self.listen(
             FieldState,
-            "field/state",
+            FIELD_STATE_TOPIC,
             qos,
             self._on_field,
             field_snapshot,
@@ -131,7 +137,7 @@ class MonitorNode(LockstepNode):
             return
         self.listen(
             CoverageState,
-            "coverage/state",
+            COVERAGE_STATE_TOPIC,
             qos,
             self.steps.add_coverage,
             coverage_snapshot,
@@ -140,7 +146,7 @@ class MonitorNode(LockstepNode):
         for robot_id in range(scenario.robots.count):
             self.listen(
                 SprayCommand,
-                f"actuator_{robot_id}/spray",
+                spray_topic(robot_id),
                 qos,
                 self.steps.add_command,
                 spray_command_data,

@@ -14,9 +14,9 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from fodiff_ros.graph import Topic
+from fodiff_ros.graph import CLOCK_TOPIC, Topic
+from fodiff_ros.introspection import matching_qos, message_class
 from fodiff_ros.qos import with_depth
-from fodiff_ros.topics import matching_qos, message_class
 from fodiff_ros.wire import fodiff_typestore
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
@@ -84,7 +84,7 @@ class RecorderNode(Node):
         self.connections[topic] = self.writer.add_connection(
             topic, type_name, typestore=self.typestore
         )
-        on_message = self._on_clock if topic == "/clock" else self._on_message
+        on_message = self._on_clock if topic == CLOCK_TOPIC else self._on_message
         self._raw_subscriptions.append(
             self.create_subscription(
                 message_class(type_name),

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import re
 import sys
 import time
 from collections.abc import Callable, Iterable, Sequence
@@ -22,8 +21,8 @@ from pathlib import Path
 from typing import Any
 
 import rclpy
-from fodiff_ros.graph import graph_topics
-from fodiff_ros.topics import message_class
+from fodiff_ros.graph import CLOCK_TOPIC, actuator_of_topic, graph_topics
+from fodiff_ros.introspection import message_class
 from rclpy.context import Context
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
@@ -33,7 +32,6 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 from fodiff_bringup.bag import records, topic_types
 
-CLOCK = "/clock"
 OTHER_TOPICS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST,
     depth=10,
@@ -46,7 +44,6 @@ EXIT_OK = 0
 EXIT_FAILED = 1
 EXIT_USAGE = 2
 EXIT_INTERRUPTED = 130
-_ACTUATOR = re.compile(r"^/actuator_(\d+)/")
 
 
 @dataclass(frozen=True)
@@ -60,7 +57,7 @@ class Played:
 def topic_qos(topics: Iterable[str]) -> dict[str, QoSProfile]:
     """The QoS to publish each of ``topics`` with: the fodiff graph's, else a reliable one."""
     names = list(topics)
-    robots = [int(match.group(1)) for name in names if (match := _ACTUATOR.match(name))]
+    robots = [robot for name in names if (robot := actuator_of_topic(name)) is not None]
     known = graph_topics(max(robots, default=-1) + 1)
     return {name: known[name].qos if name in known else OTHER_TOPICS for name in names}
 
@@ -143,7 +140,7 @@ def replay(
         context: An initialised rclpy context to use (None: a new one, shut down after).
     """
     types = topic_types(path)
-    selected = None if topics is None else {*topics, CLOCK} & set(types)
+    selected = None if topics is None else {*topics, CLOCK_TOPIC} & set(types)
     own_context = context is None
     if context is None:
         context = Context()

@@ -22,6 +22,7 @@ from fodiff_core.driver import RunResult, paper_table
 from fodiff_core.errors import FodiffError
 from fodiff_core.scenario import Scenario, load_scenario
 from fodiff_core.scenario.yaml_io import flat_parameters
+from fodiff_ros.graph import COVERAGE_STATE_TOPIC, FIELD_STATE_TOPIC
 
 from fodiff_bringup.bag import messages, read_run
 from fodiff_bringup.recorder import SCENARIO_KEY
@@ -85,7 +86,7 @@ def stored_scenario(path: Path) -> Scenario | None:
 def _last_field_step(path: Path) -> int:
     last = -1
     for topic, _, message in messages(path):
-        if topic == "/field/state":
+        if topic == FIELD_STATE_TOPIC:
             last = max(last, int(message.step))
     if last <= 0:
         raise ReportError(f"{path}: the bag holds no FieldState past step 0")
@@ -112,9 +113,9 @@ def final_state(path: Path) -> FinalState:
     field: Any = None
     coverage: Any = None
     for topic, _, message in messages(path):
-        if topic == "/field/state":
+        if topic == FIELD_STATE_TOPIC:
             field = message
-        elif topic == "/coverage/state":
+        elif topic == COVERAGE_STATE_TOPIC:
             coverage = message
     if field is None or coverage is None:
         raise ReportError(f"{path}: the bag has no FieldState or no CoverageState")

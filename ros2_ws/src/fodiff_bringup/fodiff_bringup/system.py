@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import os
 import sys
 import time
 from collections.abc import Sequence
@@ -20,11 +19,11 @@ from fodiff_core.driver import RunResult, paper_table
 from fodiff_core.errors import ParameterError
 from fodiff_core.scenario import PRESETS, Scenario, load_scenario
 from fodiff_core.system import FieldSnapshot, check_sources_in_square
-from fodiff_ros.scheduling import scheduling_choice
+from fodiff_ros.errors import TuningError
+from fodiff_ros.tuning import Tuning
 from rclpy.executors import ExternalShutdownException
 
 from fodiff_bringup.launch import Outcome, run_in_process, run_processes
-from fodiff_bringup.placement import pinning_choice
 
 
 def scenario_from_options(options: argparse.Namespace) -> Scenario:
@@ -138,10 +137,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         scenario = scenario_from_options(options)
         check_sources_in_square(scenario, scenario.n_steps)
-        if options.processes:
-            pinning_choice(os.environ)
-            scheduling_choice(os.environ)
-    except (ParameterError, FileNotFoundError) as err:
+        tuning = Tuning.from_environment() if options.processes else None
+    except (ParameterError, TuningError, FileNotFoundError) as err:
         print(f"run_system: {err}", file=sys.stderr)
         return 2
     for target in (options.bag, options.summary_json):
@@ -175,6 +172,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 ros_arguments=["-p", f"lockstep.timeout:={options.timeout!r}"],
                 field_arguments=["-p", f"realtime_factor:={options.realtime_factor!r}"],
                 metrics_only=True,
+                tuning=tuning,
             )
         else:
             outcome = run_in_process(

@@ -22,6 +22,13 @@ from fodiff_ros.convert import (
     field_snapshot,
     step_nanoseconds,
 )
+from fodiff_ros.graph import (
+    COORDINATOR_NODE,
+    COVERAGE_MARKERS_TOPIC,
+    COVERAGE_STATE_TOPIC,
+    FIELD_STATE_TOPIC,
+    actuator_state_topic,
+)
 from fodiff_ros.lockstep_node import (
     EXIT_FAILED,
     FIELD_WAIT,
@@ -45,7 +52,7 @@ class CoordinatorNode(LockstepNode):
     """Turns FieldState(k) and the robots' ActuatorState(k) into CoverageState(k)."""
 
     def __init__(self, **kwargs: Any) -> None:
-        super().__init__("coordinator", **kwargs)
+        super().__init__(COORDINATOR_NODE, **kwargs)
         self.scenario = declare_scenario(self)
         options = declare(self, OPTIONS)
         self.timeout = float(options[TIMEOUT_SPEC.name])
@@ -59,12 +66,16 @@ class CoordinatorNode(LockstepNode):
         self.positions: dict[int, dict[int, ActuatorSnapshot]] = {}
         self.partition: Partition | None = None  # of the current step, once its states are in
 
-        self.coverage_publisher = self.create_publisher(CoverageState, "coverage/state", LOCKSTEP)
-        self.marker_publisher = self.create_publisher(MarkerArray, "coverage/markers", LATEST)
+        self.coverage_publisher = self.create_publisher(
+            CoverageState, COVERAGE_STATE_TOPIC, LOCKSTEP
+        )
+        self.marker_publisher = self.create_publisher(
+            MarkerArray, COVERAGE_MARKERS_TOPIC, LATEST
+        )
         settings = self.scenario.field
         self.listen(
             FieldState,
-            "field/state",
+            FIELD_STATE_TOPIC,
             LOCKSTEP,
             self._on_field,
             field_snapshot,
@@ -75,7 +86,7 @@ class CoordinatorNode(LockstepNode):
         for robot_id in sorted(self.live):
             self.listen(
                 ActuatorState,
-                f"actuator_{robot_id}/state",
+                actuator_state_topic(robot_id),
                 LOCKSTEP,
                 self._on_actuator,
                 actuator_snapshot,

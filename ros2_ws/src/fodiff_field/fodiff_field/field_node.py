@@ -1,10 +1,11 @@
 """The field node: owns simulated time and integrates the PDE (eq. 10) in lockstep.
 
-Per step k (the lockstep protocol of docs/architecture.md): publish ``/clock = t_k`` and FieldState(k); wait
-until every live robot's SprayCommand(k) is in (bounded by ``lockstep.timeout``; a robot that
-misses it is declared lost); apply the sprays and advance to ``t_{k+1}``. Before step 0 it
-waits (bounded) until the coordinator and every expected robot are discovered, so processes
-may start in any order. The numerics are fodiff_core's FieldStep; this node only translates.
+Per step k (the lockstep protocol of docs/architecture.md): publish ``/clock = t_k`` and
+FieldState(k); wait until every live robot's SprayCommand(k) is in (bounded by
+``lockstep.timeout``; a robot that misses it is declared lost); apply the sprays and advance
+to ``t_{k+1}``. Before step 0 it waits (bounded) until the coordinator and every expected
+robot are discovered, so processes may start in any order. The numerics are fodiff_core's
+FieldStep; this node only translates.
 """
 
 from __future__ import annotations
@@ -19,6 +20,14 @@ from fodiff_core.system import FieldStep, SprayCommandData
 from fodiff_msgs.msg import FieldState, SprayCommand
 from fodiff_ros.convert import clock_msg, field_state_msg, spray_command_data, step_nanoseconds
 from fodiff_ros.errors import MessageError
+from fodiff_ros.graph import (
+    CLOCK_TOPIC,
+    COORDINATOR_NODE,
+    FIELD_IMAGE_TOPIC,
+    FIELD_NODE,
+    FIELD_STATE_TOPIC,
+    spray_topic,
+)
 from fodiff_ros.lockstep_node import (
     EXIT_FAILED,
     SPRAY_WAIT,
@@ -83,7 +92,7 @@ class FieldNode(LockstepNode):
     """Publishes /clock and field/state; advances on the robots' spray commands."""
 
     def __init__(self, **kwargs: Any) -> None:
-        super().__init__("field", **kwargs)
+        super().__init__(FIELD_NODE, **kwargs)
         self.scenario = declare_scenario(self)
         options = declare(self, OPTIONS)
         self.timeout = float(options[TIMEOUT_SPEC.name])
@@ -98,13 +107,13 @@ class FieldNode(LockstepNode):
         self.live = set(range(self.scenario.robots.count))
         self.sprays: dict[int, SprayCommandData] = {}
 
-        self.clock_publisher = self.create_publisher(Clock, "/clock", LATEST)
-        self.state_publisher = self.create_publisher(FieldState, "field/state", LOCKSTEP)
-        self.image_publisher = self.create_publisher(Image, "field/image", LATEST)
+        self.clock_publisher = self.create_publisher(Clock, CLOCK_TOPIC, LATEST)
+        self.state_publisher = self.create_publisher(FieldState, FIELD_STATE_TOPIC, LOCKSTEP)
+        self.image_publisher = self.create_publisher(Image, FIELD_IMAGE_TOPIC, LATEST)
         for robot_id in sorted(self.live):
             self.listen(
                 SprayCommand,
-                f"actuator_{robot_id}/spray",
+                spray_topic(robot_id),
                 LOCKSTEP,
                 self._on_spray,
                 spray_command_data,
@@ -121,14 +130,14 @@ class FieldNode(LockstepNode):
     # --- protocol ---------------------------------------------------------------------------
 
     def _coordinator_discovered(self) -> bool:
-        return "coordinator" in self.subscriber_names("field/state")
+        return COORDINATOR_NODE in self.subscriber_names(FIELD_STATE_TOPIC)
 
     def _undiscovered_robots(self) -> list[int]:
-        return [i for i in sorted(self.live) if self.count_publishers(f"actuator_{i}/spray") < 1]
+        return [i for i in sorted(self.live) if self.count_publishers(spray_topic(i)) < 1]
 
     def _discovered(self) -> bool:
-        listeners = self.subscriber_names("field/state")
-        if "coordinator" not in listeners or len(listeners) < 1 + self.listeners:
+        listeners = self.subscriber_names(FIELD_STATE_TOPIC)
+        if COORDINATOR_NODE not in listeners or len(listeners) < 1 + self.listeners:
             return False
         return not self._undiscovered_robots()
 
@@ -175,7 +184,7 @@ class FieldNode(LockstepNode):
             return  # a lost robot, or a repeat delivered late: not part of this step
         if command.step > self.core.step or robot_id in self.sprays:
             self.reject(
-                f"actuator_{robot_id}/spray",
+                spray_topic(robot_id),
                 MessageError(f"unexpected command for step {command.step}"),
             )
             return

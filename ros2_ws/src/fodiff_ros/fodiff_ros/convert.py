@@ -21,10 +21,11 @@ from fodiff_core.system import (
     SprayCommandData,
 )
 from fodiff_core.system.snapshots import frozen_array
-from fodiff_ros.errors import MessageError
-from fodiff_ros.wire import Message, rosbags_class
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Header
+
+from fodiff_ros.errors import MessageError
+from fodiff_ros.wire import Message, rosbags_class
 
 FRAME_ID = "map"
 UNITS = ("nodal", "density")

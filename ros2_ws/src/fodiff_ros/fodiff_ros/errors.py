@@ -7,3 +7,7 @@ from fodiff_core.errors import FodiffError
 
 class MessageError(FodiffError):
     """An incoming message is malformed or hostile; the node rejects and counts it."""
+
+
+class TuningError(FodiffError, ValueError):
+    """A FODIFF_* environment variable of the process tuning holds a value it does not know."""

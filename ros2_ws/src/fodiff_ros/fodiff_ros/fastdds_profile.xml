@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!--
-  The Fast DDS profile of fodiff's node processes (fodiff_ros.fastdds): the writers' defaults.
+  The Fast DDS profile of fodiff's node processes (fodiff_ros.tuning): the writers' defaults.
   ROS QoS (reliability, durability, history) still comes from the nodes; this sets only what
   ROS does not expose. Why: once a KEEP_LAST history is full (depth 1000, so from step 1000
   on), Fast DDS piggybacks a heartbeat on every sample, and every reader answers each one with

@@ -7,13 +7,18 @@ docs/architecture.md for who publishes and who subscribes to each.
 
 from __future__ import annotations
 
+import re
+from collections.abc import Iterable
 from typing import NamedTuple
 
-from fodiff_ros.qos import LATEST, LOCKSTEP
 from rclpy.qos import QoSProfile
+
+from fodiff_ros.qos import LATEST, LOCKSTEP
 
 FIELD_NODE = "field"
 COORDINATOR_NODE = "coordinator"
+ACTUATOR_NODE = "actuator"  # the name of an actuator node whose robot id is not known yet
+MONITOR_NODE = "fodiff_monitor"
 
 CLOCK_TOPIC = "/clock"
 FIELD_STATE_TOPIC = "/field/state"
@@ -32,7 +37,7 @@ class Topic(NamedTuple):
 
 def actuator_node(robot_id: int) -> str:
     """The node name of robot ``robot_id``'s actuator."""
-    return f"actuator_{robot_id}"
+    return f"{ACTUATOR_NODE}_{robot_id}"
 
 
 def actuator_state_topic(robot_id: int) -> str:
@@ -45,7 +50,16 @@ def spray_topic(robot_id: int) -> str:
     return f"/{actuator_node(robot_id)}/spray"
 
 
-def node_names(robot_ids: list[int]) -> list[str]:
+_ACTUATOR_TOPIC = re.compile(r"^/actuator_(\d+)/")
+
+
+def actuator_of_topic(topic: str) -> int | None:
+    """The robot id of an actuator's topic (``/actuator_3/spray`` -> 3); None for any other."""
+    match = _ACTUATOR_TOPIC.match(topic)
+    return None if match is None else int(match.group(1))
+
+
+def node_names(robot_ids: Iterable[int]) -> list[str]:
     """The graph's node names in lockstep order: field, coordinator, actuators by id."""
     return [FIELD_NODE, COORDINATOR_NODE, *(actuator_node(i) for i in sorted(robot_ids))]
 

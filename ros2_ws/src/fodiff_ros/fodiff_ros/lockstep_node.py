@@ -12,15 +12,16 @@ from collections.abc import Callable
 from typing import Any, TypeVar
 
 from fodiff_core.scenario import ParamSpec
-from fodiff_ros.errors import MessageError
-from fodiff_ros.local_bus import LocalBus
-from fodiff_ros.wire import decode, encode, type_name
 from rclpy.clock import Clock
 from rclpy.clock_type import ClockType
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 from rclpy.qos import QoSProfile
 from rclpy.timer import Timer
+
+from fodiff_ros.errors import MessageError
+from fodiff_ros.local_bus import LocalBus
+from fodiff_ros.wire import decode, encode, type_name
 
 T = TypeVar("T")
 

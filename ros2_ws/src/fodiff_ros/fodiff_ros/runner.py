@@ -4,9 +4,9 @@ A bad parameter stops the process with exit code 2 and a one-line message naming
 parameter and its allowed range; Ctrl-C or SIGTERM end it cleanly with exit code 130. The ROS
 cleanup at the end is bounded in time: a process whose cleanup hangs prints where and exits
 with code 1.
-The process's threads run under SCHED_BATCH (``fodiff_ros.scheduling``) unless
-``FODIFF_SCHEDULING=default``, and its writers take fodiff's Fast DDS profile
-(``fodiff_ros.fastdds``) unless the user names their own.
+The process is tuned first (``fodiff_ros.tuning``): its threads run under SCHED_BATCH unless
+``FODIFF_SCHEDULING=default``, and its writers take fodiff's Fast DDS profile unless the user
+names their own.
 """
 
 from __future__ import annotations
@@ -18,11 +18,12 @@ from collections.abc import Callable, Sequence
 
 import rclpy
 from fodiff_core.errors import ParameterError
-from fodiff_ros.executors import make_executor
-from fodiff_ros.fastdds import use_fodiff_profile
-from fodiff_ros.lockstep_node import EXIT_BAD_PARAMETER, EXIT_INTERRUPTED, LockstepNode
-from fodiff_ros.scheduling import apply_scheduling
 from rclpy.executors import ExternalShutdownException
+
+from fodiff_ros.errors import TuningError
+from fodiff_ros.executors import make_executor
+from fodiff_ros.lockstep_node import EXIT_BAD_PARAMETER, EXIT_INTERRUPTED, LockstepNode
+from fodiff_ros.tuning import Tuning, apply_scheduling, use_fodiff_profile
 
 # After finishing, keep serving a moment so the last messages reach their subscribers.
 LINGER_SECONDS = 0.5
@@ -49,8 +50,8 @@ def run_node(factory: Callable[[], LockstepNode], args: Sequence[str] | None = N
     # Both before the ROS context exists: its threads inherit the policy, and Fast DDS reads
     # the profile when it creates the participant.
     try:
-        apply_scheduling()
-    except ParameterError as err:
+        apply_scheduling(Tuning.from_environment())
+    except TuningError as err:
         print(f"bad parameter: {err}", file=sys.stderr)
         return EXIT_BAD_PARAMETER
     use_fodiff_profile()

@@ -16,9 +16,10 @@ from pathlib import Path
 from typing import Any
 
 from ament_index_python.packages import get_package_share_directory
-from fodiff_ros.errors import MessageError
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 from rosbags.typesys.store import Typestore
+
+from fodiff_ros.errors import MessageError
 
 # A message object of a fodiff_msgs type: rosbags' dataclass as decoded from the wire, or
 # rclpy's rosidl class; both have the same fields, which is all the conversions read.
