@@ -9,6 +9,7 @@ node only translates.
 from __future__ import annotations
 
 import dataclasses
+from enum import Enum, auto
 from functools import partial
 from typing import Any
 
@@ -34,6 +35,7 @@ from fodiff_ros.lockstep_node import (
     COVERAGE_WAIT,
     EXIT_BAD_PARAMETER,
     EXIT_FAILED,
+    EXIT_OK,
     STARTUP_TIMEOUT_SPEC,
     TIMEOUT_SPEC,
     LockstepNode,
@@ -78,6 +80,14 @@ OPTIONS = (
     TIMEOUT_SPEC,
     STARTUP_TIMEOUT_SPEC,
 )
+
+
+class Phase(Enum):
+    """Where the actuator is in the protocol."""
+
+    CHECKING_ID = auto()  # looking for another actuator with the same robot id
+    STEPPING = auto()  # announced; waiting for CoverageState(k)
+    DONE = auto()
 
 
 def _placed(scenario: Scenario, robot_id: int, position: tuple[float, ...]) -> Scenario:
@@ -128,6 +138,7 @@ class ActuatorNode(LockstepNode):
             self.scenario.field.dt,
             self.robot_id,
         )
+        self.phase = Phase.CHECKING_ID
         self.watchdog(self._tick, self.timeout)
         if self.duplicate_check == 0:
             self._announce()
@@ -135,7 +146,7 @@ class ActuatorNode(LockstepNode):
     @property
     def announced(self) -> bool:
         """Whether the robot has announced itself (ActuatorState(0)) and may spray."""
-        return self.spray_publisher is not None
+        return self.phase is not Phase.CHECKING_ID
 
     def _announce(self) -> None:
         # The field starts stepping once it has discovered every robot's spray publisher. A
@@ -144,6 +155,7 @@ class ActuatorNode(LockstepNode):
         self.spray_publisher = self.create_publisher(
             SprayCommand, spray_topic(self.robot_id), LOCKSTEP
         )
+        self.phase = Phase.STEPPING
         self.progressed()
         self._send_state(self.core.state())
 
@@ -152,8 +164,8 @@ class ActuatorNode(LockstepNode):
 
     def _on_coverage(self, coverage: CoverageSnapshot) -> None:
         spray_publisher = self.spray_publisher
-        if spray_publisher is None or self.finished:  # not announced yet, or done
-            return
+        if self.phase is not Phase.STEPPING or spray_publisher is None:
+            return  # not announced yet, or done
         step = self.core.step
         if coverage.step != step:
             if coverage.step > step:
@@ -164,22 +176,26 @@ class ActuatorNode(LockstepNode):
         try:
             cell = coverage.cell(self.robot_id)
         except KeyError:
-            self.finish(EXIT_FAILED, f"the coordinator declared robot {self.robot_id} lost")
+            self._end(EXIT_FAILED, f"the coordinator declared robot {self.robot_id} lost")
             return
         command = self.core.control(step, cell.centroid, cell.mass, cell.mean)
         self.send(spray_publisher, command, partial(spray_command_msg, command, self.dt_ns))
         self.progressed()
         if step >= self.last_step:
-            self.finish(reason=f"run complete at step {step}")
+            self._end(EXIT_OK, f"run complete at step {step}")
             return
         self._send_state(self.core.advance())
 
+    def _end(self, exit_code: int, reason: str) -> None:
+        self.phase = Phase.DONE
+        self.finish(exit_code, reason)
+
     def _tick(self) -> None:
-        if self.finished:
+        if self.phase is Phase.DONE:
             return
-        if not self.announced:
+        if self.phase is Phase.CHECKING_ID:
             if self.count_publishers(self.state_topic) > 1:
-                self.finish(
+                self._end(
                     EXIT_BAD_PARAMETER,
                     f"robot_id = {self.robot_id} is already used by another actuator node "
                     f"(two publishers on {self.state_topic}); allowed: one node per robot id",
@@ -190,7 +206,7 @@ class ActuatorNode(LockstepNode):
         # Before step 0 the field itself may wait startup_timeout for the other nodes.
         limit = COVERAGE_WAIT * self.timeout + (0.0 if self.started else self.startup_timeout)
         if self.waited() > limit:
-            self.finish(EXIT_FAILED, f"no CoverageState for step {self.core.step} within {limit} s")
+            self._end(EXIT_FAILED, f"no CoverageState for step {self.core.step} within {limit} s")
 
 
 def _robot_id_override(kwargs: dict[str, Any]) -> int | None:

@@ -25,8 +25,8 @@ from fodiff_ros.graph import (
     MONITOR_NODE,
     spray_topic,
 )
-from fodiff_ros.lockstep_node import LockstepNode
 from fodiff_ros.qos import LOCKSTEP, with_depth
+from fodiff_ros.transport import TransportNode
 
 Progress = Callable[[FieldSnapshot], None]
 MONITOR_DEPTH = 5000  # messages per topic the monitor may lag behind without losing any
@@ -99,7 +99,7 @@ class StepAssembler:
         return self.recorder.result(self.scenario)
 
 
-class MonitorNode(LockstepNode):
+class MonitorNode(TransportNode):
     """Assembles a run's time series from the lockstep topics.
 
     It listens like any node, on the bus of its process if it has one (then it gets the very

@@ -10,6 +10,7 @@ The numerics are fodiff_core's CoordinatorStep; this node only translates.
 
 from __future__ import annotations
 
+from enum import Enum, auto
 from functools import partial
 from typing import Any
 
@@ -31,6 +32,7 @@ from fodiff_ros.graph import (
 )
 from fodiff_ros.lockstep_node import (
     EXIT_FAILED,
+    EXIT_OK,
     FIELD_WAIT,
     STARTUP_TIMEOUT_SPEC,
     STATE_WAIT,
@@ -46,6 +48,14 @@ from fodiff_coordinator.markers import coverage_markers
 
 # The coordinator's own parameters, besides the scenario's.
 OPTIONS = (TIMEOUT_SPEC, STARTUP_TIMEOUT_SPEC)
+
+
+class Phase(Enum):
+    """Where the coordinator is in the protocol."""
+
+    AWAITING_FIELD = auto()  # waiting for FieldState(k); the robots' states may come first
+    AWAITING_STATES = auto()  # FieldState(k) is in; waiting for the robots' ActuatorState(k)
+    DONE = auto()
 
 
 class CoordinatorNode(LockstepNode):
@@ -65,6 +75,7 @@ class CoordinatorNode(LockstepNode):
         self.fields: dict[int, FieldSnapshot] = {}
         self.positions: dict[int, dict[int, ActuatorSnapshot]] = {}
         self.partition: Partition | None = None  # of the current step, once its states are in
+        self.phase = Phase.AWAITING_FIELD
 
         self.coverage_publisher = self.create_publisher(
             CoverageState, COVERAGE_STATE_TOPIC, LOCKSTEP
@@ -98,6 +109,8 @@ class CoordinatorNode(LockstepNode):
         if snapshot.step < self.core.step or snapshot.step in self.fields:
             return  # already handled (a repeat delivered late)
         self.fields[snapshot.step] = snapshot
+        if snapshot.step == self.core.step:
+            self.phase = Phase.AWAITING_STATES
         self.start_stepping()
         self.progressed()
         self._compute_ready()
@@ -109,7 +122,7 @@ class CoordinatorNode(LockstepNode):
         self._compute_ready()
 
     def _compute_ready(self) -> None:
-        while not self.finished:
+        while self.phase is not Phase.DONE:
             step = self.core.step
             positions = self.positions.get(step, {})
             if not self.live.issubset(positions):
@@ -143,16 +156,23 @@ class CoordinatorNode(LockstepNode):
         self.partition = None
         self.progressed()
         if step >= self.last_step:
-            self.finish(reason=f"run complete at step {step}")
+            self._end(EXIT_OK, f"run complete at step {step}")
+        else:
+            waiting = self.core.step in self.fields
+            self.phase = Phase.AWAITING_STATES if waiting else Phase.AWAITING_FIELD
+
+    def _end(self, exit_code: int, reason: str) -> None:
+        self.phase = Phase.DONE
+        self.finish(exit_code, reason)
 
     def _tick(self) -> None:
-        if self.finished:
+        if self.phase is Phase.DONE:
             return
         step = self.core.step
-        if step not in self.fields:
+        if self.phase is Phase.AWAITING_FIELD:
             limit = FIELD_WAIT * self.timeout + (0.0 if self.started else self.startup_timeout)
             if self.waited() > limit:
-                self.finish(EXIT_FAILED, f"no FieldState for step {step} within {limit} s")
+                self._end(EXIT_FAILED, f"no FieldState for step {step} within {limit} s")
             return
         limit = STATE_WAIT * self.timeout  # counted from FieldState(k)'s arrival
         if self.waited() <= limit:
@@ -165,7 +185,7 @@ class CoordinatorNode(LockstepNode):
             )
             self.live.discard(robot_id)
         if not self.live:
-            self.finish(EXIT_FAILED, "every robot is lost")
+            self._end(EXIT_FAILED, "every robot is lost")
             return
         self._compute_ready()
 

@@ -1,0 +1,125 @@
+"""Message transport of the fodiff nodes: send and listen, over DDS or on the local bus.
+
+A node sends core snapshots and listens for them: over DDS each message travels as CDR bytes
+(``fodiff_ros.wire``) and is validated on arrival, on the process's local bus
+(``fodiff_ros.local_bus``) the snapshot itself is handed over. Every node and the monitor
+use this; the lockstep lifecycle (watchdog, lost robots, finishing) is
+``fodiff_ros.lockstep_node``. See docs/architecture.md ("Three layouts").
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Callable
+from typing import Any, TypeVar
+
+from rclpy.clock import Clock
+from rclpy.clock_type import ClockType
+from rclpy.node import Node
+from rclpy.publisher import Publisher
+from rclpy.qos import QoSProfile
+from rclpy.timer import Timer
+
+from fodiff_ros.errors import MessageError
+from fodiff_ros.local_bus import LocalBus
+from fodiff_ros.wire import decode, encode, type_name
+
+T = TypeVar("T")
+
+
+class TransportNode(Node):
+    """A node that exchanges core snapshots and counts the malformed messages it rejects.
+
+    :meth:`send` publishes a message and posts its snapshot on the process's
+    :class:`LocalBus` (if there is one), :meth:`listen` hands the snapshots of a topic to a
+    handler, from the bus or converted from DDS messages.
+    """
+
+    def __init__(self, name: str, *, bus: LocalBus | None = None, **kwargs: Any) -> None:
+        super().__init__(name, **kwargs)
+        self.bus = bus
+        self.rejected: Counter[str] = Counter()
+        self.sent: Counter[str] = Counter()  # messages published, by topic
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+
+    def steady_timer(self, period: float, callback: Callable[[], None]) -> Timer:
+        """A timer on wall time (unaffected by /clock)."""
+        return self.create_timer(period, callback, clock=self._steady)
+
+    def send(self, publisher: Publisher[Any], snapshot: Any, build: Callable[[], Any]) -> None:
+        """Publish the message ``build()`` makes of ``snapshot``, and post the snapshot on the bus.
+
+        With a bus the nodes of this process take the snapshot, so the message is built and
+        published only when a subscriber over DDS (a recorder, another process) is matched:
+        building it costs more than the numerics of some nodes' steps.
+        """
+        if self.bus is None:
+            self._publish(publisher, build)
+        else:
+            self.publish_watched(publisher, build)
+            self.bus.post(publisher.topic_name, snapshot)
+
+    def publish_watched(self, publisher: Publisher[Any], build: Callable[[], Any]) -> None:
+        """Publish ``build()`` if some subscriber is matched (the check costs about 1 us)."""
+        if publisher.get_subscription_count() > 0:
+            self._publish(publisher, build)
+
+    def _publish(self, publisher: Publisher[Any], build: Callable[[], Any]) -> None:
+        message = build()
+        # rosbags' message objects (the lockstep messages) go out as CDR bytes
+        publisher.publish(message if isinstance(message, publisher.msg_type) else encode(message))
+        self.sent[publisher.topic_name] += 1
+
+    def listen(
+        self,
+        message_type: type,
+        topic: str,
+        qos: QoSProfile,
+        handler: Callable[[T], None],
+        convert: Callable[..., T],
+        *args: Any,
+    ) -> None:
+        """Call ``handler`` with the snapshot of every message on ``topic``.
+
+        With a bus, the snapshots are the publishers' own. Else each DDS message is taken
+        as CDR bytes, decoded by ``fodiff_ros.wire`` and becomes ``convert(message, *args)``;
+        one that does not decode or convert is rejected and counted.
+        """
+        if self.bus is not None:
+            self.bus.subscribe(self.resolve_topic_name(topic), self.get_name(), handler)
+            return
+        name = type_name(message_type)
+
+        def on_message(data: bytes) -> None:
+            snapshot = self.accept(topic, self._decoded, convert, data, name, *args)
+            if snapshot is not None:
+                handler(snapshot)
+
+        self.create_subscription(message_type, topic, on_message, qos, raw=True)
+
+    @staticmethod
+    def _decoded(convert: Callable[..., T], data: bytes, name: str, *args: Any) -> T:
+        return convert(decode(data, name), *args)
+
+    def subscriber_names(self, topic: str) -> list[str]:
+        """Names of the nodes subscribed to ``topic``, over DDS or on the bus."""
+        names = [info.node_name for info in self.get_subscriptions_info_by_topic(topic)]
+        if self.bus is not None:
+            names += self.bus.subscribers(self.resolve_topic_name(topic))
+        return names
+
+    def accept(self, topic: str, convert: Callable[..., T], *args: Any) -> T | None:
+        """``convert(*args)`` of a message from ``topic``; None once rejected and counted."""
+        try:
+            return convert(*args)
+        except MessageError as err:
+            self.reject(topic, err)
+            return None
+
+    def reject(self, topic: str, error: MessageError) -> None:
+        """Count and log a malformed message; the node goes on."""
+        self.rejected[topic] += 1
+        self.get_logger().warning(
+            f"rejected message #{self.rejected[topic]} on {topic}: {error}",
+            throttle_duration_sec=1.0,
+        )
