@@ -1,4 +1,4 @@
-"""Every node in its own process, started through the entry scripts: still bit-identical."""
+"""Every node in its own process, started as the launcher starts them: still bit-identical."""
 
 from __future__ import annotations
 
@@ -32,12 +32,11 @@ def node_threads(read: Callable[[int], T]) -> dict[str, set[T]]:
             command = [part.decode() for part in raw.split(b"\0")]
         except OSError:
             continue  # ended meanwhile
-        scripts = [Path(part).name for part in command if part.endswith(".py")]
-        if not scripts or not scripts[0].startswith("run_"):
+        if "-m" not in command:  # the launcher starts python -m fodiff_<node>.<node>_node
             continue
-        name = scripts[0].removeprefix("run_").removesuffix(".py")
+        name = command[command.index("-m") + 1].rpartition(".")[2].removesuffix("_node")
         if name == "actuator":
-            name += "_" + command[command.index("--id") + 1]
+            name = actuator_node(int(command[command.index("--id") + 1]))
         for task in Path(f"/proc/{pid}/task").iterdir():
             try:
                 facts.setdefault(name, set()).add(read(int(task.name)))

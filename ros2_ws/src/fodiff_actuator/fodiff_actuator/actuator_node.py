@@ -217,4 +217,9 @@ def _robot_id_override(kwargs: dict[str, Any]) -> int | None:
     return None
 
 
-main = main_for(ActuatorNode)
+main = main_for(
+    ActuatorNode, "Start the fodiff actuator node of one robot (one process).", robot_id=True
+)
+
+if __name__ == "__main__":
+    main()

@@ -20,10 +20,19 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import fodiff_actuator
+import fodiff_coordinator
+import fodiff_core
+import fodiff_field
+import fodiff_ros
 import rclpy
+from fodiff_actuator import actuator_node
+from fodiff_coordinator import coordinator_node
 from fodiff_core.driver import RunResult
 from fodiff_core.scenario import Scenario, scenario_yaml
 from fodiff_core.system import FieldSnapshot
+from fodiff_field import field_node
+from fodiff_ros.cli import ROS_ARGS
 from fodiff_ros.executors import make_executor
 from fodiff_ros.graph import graph_topics, node_names
 from fodiff_ros.local_bus import LocalBus
@@ -67,9 +76,21 @@ class Outcome:
         return 0 if self.complete and not self.failures else 1
 
 
-def repo_root() -> Path:
-    """The checkout holding ``scripts/`` (env.sh exports it as FODIFF_ROOT)."""
-    return Path(os.environ.get("FODIFF_ROOT") or Path(__file__).resolve().parents[4])
+# The packages a node process imports: it must import them from where this process does.
+NODE_PACKAGES = (fodiff_core, fodiff_ros, fodiff_field, fodiff_coordinator, fodiff_actuator)
+
+
+def child_environment(environ: Mapping[str, str] = os.environ) -> dict[str, str]:
+    """``environ`` with the directories this process imports fodiff from first on PYTHONPATH.
+
+    A node process then runs the very code of the process that starts it (a test importing the
+    sources, a checkout whose colcon install holds copies of older ones), whatever the
+    workspace overlay on PYTHONPATH holds.
+    """
+    roots = [str(Path(str(package.__file__)).parents[1]) for package in NODE_PACKAGES]
+    inherited = [path for path in environ.get("PYTHONPATH", "").split(os.pathsep) if path]
+    paths = list(dict.fromkeys([*roots, *inherited]))
+    return {**environ, "PYTHONPATH": os.pathsep.join(paths)}
 
 
 class _Session:
@@ -261,25 +282,23 @@ def node_commands(
     ros_arguments: Sequence[str] = (),
     field_arguments: Sequence[str] = (),
 ) -> dict[str, list[str]]:
-    """The entry-script command line of every node, by node name.
+    """The command line of every node process (``python -m`` its module), by node name.
 
     ``ros_arguments`` go to every node, ``field_arguments`` to the field only (each node
-    refuses parameters it does not declare).
+    refuses parameters it does not declare). The command line is ``fodiff_ros.cli``'s.
     """
-    scripts = repo_root() / "scripts"
-    base = [sys.executable, "--params", str(parameter_file)]
 
-    def command(script: str, *arguments: str, extra: Sequence[str] = ()) -> list[str]:
+    def command(module: str, *arguments: str, extra: Sequence[str] = ()) -> list[str]:
         ros = [*ros_arguments, *extra]
         return [
-            base[0], str(scripts / script), *arguments, *base[1:],
-            *(["--ros-args", *ros] if ros else []),
+            sys.executable, "-m", module, *arguments, "--params", str(parameter_file),
+            *([ROS_ARGS, *ros] if ros else []),
         ]
 
     command_lines = [
-        command("run_field.py", extra=field_arguments),
-        command("run_coordinator.py"),
-        *(command("run_actuator.py", "--id", str(robot_id)) for robot_id in robots),
+        command(field_node.__name__, extra=field_arguments),
+        command(coordinator_node.__name__),
+        *(command(actuator_node.__name__, "--id", str(robot_id)) for robot_id in robots),
     ]
     return dict(zip(node_names(robots), command_lines, strict=True))
 
@@ -297,7 +316,7 @@ def run_processes(
     metrics_only: bool = False,
     tuning: Tuning | None = None,
 ) -> Outcome:
-    """Every node in its own process (through the entry scripts), monitored from here.
+    """Every node in its own process (``python -m`` its module), monitored from here.
 
     Each node process is bound to one CPU (``FODIFF_PINNING=none`` leaves the placement to the
     system). While the graph runs, this thread and the Fast DDS threads of the monitor run
@@ -341,9 +360,10 @@ def run_processes(
             [*field_arguments, "-p", f"lockstep.listeners:={session.listeners}"],
         )
         processes: dict[str, subprocess.Popen[bytes]] = {}
+        environment = child_environment()
         try:
             for name in order or list(commands):
-                processes[name] = subprocess.Popen(commands[name])
+                processes[name] = subprocess.Popen(commands[name], env=environment)
                 if name in cpus:
                     bind(processes[name].pid, cpus[name])
                 time.sleep(start_delay)

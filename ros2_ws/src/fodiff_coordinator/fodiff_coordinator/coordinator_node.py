@@ -190,4 +190,7 @@ class CoordinatorNode(LockstepNode):
         self._compute_ready()
 
 
-main = main_for(CoordinatorNode)
+main = main_for(CoordinatorNode, "Start the fodiff coordinator node (one process).")
+
+if __name__ == "__main__":
+    main()

@@ -227,4 +227,7 @@ class FieldNode(LockstepNode):
             self._advance_if_complete()
 
 
-main = main_for(FieldNode)
+main = main_for(FieldNode, "Start the fodiff field node (one process).")
+
+if __name__ == "__main__":
+    main()

@@ -20,6 +20,7 @@ import rclpy
 from fodiff_core.errors import ParameterError
 from rclpy.executors import ExternalShutdownException
 
+from fodiff_ros.cli import node_arguments
 from fodiff_ros.errors import TuningError
 from fodiff_ros.executors import make_executor
 from fodiff_ros.lockstep_node import EXIT_BAD_PARAMETER, EXIT_INTERRUPTED, LockstepNode
@@ -88,10 +89,17 @@ def run_node(factory: Callable[[], LockstepNode], args: Sequence[str] | None = N
         end_cleanup()
 
 
-def main_for(factory: Callable[[], LockstepNode]) -> Callable[[], None]:
-    """A console-script ``main`` for ``factory``."""
+def main_for(
+    factory: Callable[[], LockstepNode], description: str, *, robot_id: bool = False
+) -> Callable[[], None]:
+    """The ``main`` of a node process: its console script, ``python -m`` and scripts/run_*.py.
+
+    It parses the command line of ``fodiff_ros.cli`` (``--params``, ``--id`` if ``robot_id``,
+    ``--ros-args``), runs the node and exits with its exit code.
+    """
 
     def main() -> None:
-        sys.exit(run_node(factory, sys.argv))
+        program, *argv = sys.argv
+        sys.exit(run_node(factory, node_arguments(program, description, argv, robot_id=robot_id)))
 
     return main
