@@ -2,8 +2,8 @@
 
 "one process" hands snapshots between the nodes on the local bus (the default); "one process,
 DDS" sends them over DDS as between processes, to show what the bus saves. "processes" is one
-process per node, whose threads run under SCHED_BATCH (``fodiff_ros.tuning``), each
-process bound to one CPU (``fodiff_ros.tuning``); "processes, default scheduling" keeps
+process per node, whose threads run under SCHED_BATCH, each process bound to one CPU
+(``fodiff_ros.tuning``); "processes, default scheduling" keeps
 the system's policy in them, to show what SCHED_BATCH saves, and "processes, unbound" leaves
 their placement to the system, to show what the binding saves.
 

@@ -1,8 +1,8 @@
 """The executor fodiff nodes spin in.
 
-rclpy's EventsExecutor runs the lockstep protocol about seven times faster than the
-SingleThreadedExecutor here (measured: 7,500 vs 900 three-hop steps/s in one process, 1,080 vs
-340 with six processes); installations whose rclpy lacks it fall back to the latter.
+rclpy's EventsExecutor runs the lockstep protocol several times faster than the
+SingleThreadedExecutor (benchmarks/README.md); installations whose rclpy lacks it fall back to
+the latter.
 """
 
 from __future__ import annotations

@@ -4,7 +4,7 @@
   ROS QoS (reliability, durability, history) still comes from the nodes; this sets only what
   ROS does not expose. Why: once a KEEP_LAST history is full (depth 1000, so from step 1000
   on), Fast DDS piggybacks a heartbeat on every sample, and every reader answers each one with
-  an ACKNACK: about 20 more thread wake-ups a lockstep step between processes (measured). A
+  an ACKNACK, which wakes threads in every process each step (docs/design-notes.md). A
   periodic heartbeat every 0.1 s keeps repairs of lost samples prompt (UDP between machines).
 -->
 <dds xmlns="http://www.eprosima.com">

@@ -60,7 +60,7 @@ class TransportNode(Node):
             self.bus.post(publisher.topic_name, snapshot)
 
     def publish_watched(self, publisher: Publisher[Any], build: Callable[[], Any]) -> None:
-        """Publish ``build()`` if some subscriber is matched (the check costs about 1 us)."""
+        """Publish ``build()`` if some subscriber is matched (a cheap check)."""
         if publisher.get_subscription_count() > 0:
             self._publish(publisher, build)
 

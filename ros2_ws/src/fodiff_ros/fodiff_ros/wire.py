@@ -1,12 +1,12 @@
 """The lockstep messages as CDR bytes, made and read by rosbags' serde instead of rclpy's.
 
 rclpy turns each message it sends or takes into objects of the rosidl Python classes, field
-by field through Python properties, and each subscriber decodes its own copy. Between
-processes that cost about a fifth of the stepping time (``docs/design-notes.md``). The
-lockstep topics therefore publish bytes that rosbags serialises from its light dataclasses,
-and their subscriptions take raw bytes that rosbags deserialises. The bytes on the wire are
-the same CDR of the same fodiff_msgs types, so ``ros2 topic echo``, bags and nodes that use
-rclpy's classes interoperate unchanged.
+by field through Python properties, and each subscriber decodes its own copy: a large share
+of a step between processes (benchmarks/README.md). The lockstep topics therefore publish
+bytes that rosbags serialises from its light dataclasses, and their subscriptions take raw
+bytes that rosbags deserialises. The bytes on the wire are the same CDR of the same
+fodiff_msgs types, so ``ros2 topic echo``, bags and nodes that use rclpy's classes
+interoperate unchanged.
 """
 
 from __future__ import annotations
