@@ -31,6 +31,7 @@ import numpy as np
 import rclpy
 from fodiff_core.system import (
     ActuatorSnapshot,
+    CellPolygons,
     CellReport,
     CoverageSnapshot,
     FieldSnapshot,
@@ -59,7 +60,7 @@ CELLS = tuple(
         centroid=(0.3, 0.4),
         mass=1.0,
         mean=0.1,
-        polygon=frozen_array(np.linspace(0.0, 1.0, 12).reshape(6, 2)),
+        polygons=CellPolygons.of([np.linspace(0.0, 1.0, 12).reshape(6, 2)]),
     )
     for i in range(ROBOTS)
 )

@@ -4,7 +4,7 @@ import dataclasses
 
 import numpy as np
 import pytest
-from fodiff_core.coverage import cell_stats
+from fodiff_core.coverage import cell_polygons, cell_stats
 from fodiff_core.errors import StepOrderError
 from fodiff_core.pde import Grid
 from fodiff_core.scenario import PRESETS, Scenario
@@ -104,6 +104,26 @@ def test_polygons_tile_the_square_counter_clockwise():
     areas = [_polygon_area(cell.polygon) for cell in snapshot.cells]
     assert all(area > 0 for area in areas)  # CCW orientation
     assert sum(areas) == pytest.approx(1.0, abs=1e-12)
+
+
+def test_polygons_are_made_only_when_first_read():
+    coordinator = CoordinatorStep(Scenario())
+    partition = coordinator.partition(0, _positions(0))
+    snapshot = coordinator.cover(partition, _density(0))
+    assert not partition.polygons.made  # the statistics need no polygon
+    expected = cell_polygons(np.array(list(_positions(0).values())))
+    np.testing.assert_array_equal(snapshot.cell(2).polygon, expected[2])
+    assert partition.polygons.made
+    for cell, polygon in zip(snapshot.cells, expected, strict=True):
+        np.testing.assert_array_equal(cell.polygon, polygon)
+        assert not cell.polygon.flags.writeable
+
+
+def test_a_robot_missing_from_the_snapshot_is_a_key_error():
+    snapshot = CoordinatorStep(Scenario()).update(0, _density(0), _positions(0))
+    assert snapshot.cell(3).robot_id == 3
+    with pytest.raises(KeyError, match="robot 7 is not in the coverage snapshot of step 0"):
+        snapshot.cell(7)
 
 
 def test_positions_given_in_any_order_give_the_same_snapshot():

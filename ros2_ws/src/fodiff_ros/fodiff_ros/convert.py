@@ -15,12 +15,13 @@ import numpy as np
 from builtin_interfaces.msg import Time
 from fodiff_core.system import (
     ActuatorSnapshot,
+    CellPolygons,
     CellReport,
     CoverageSnapshot,
     FieldSnapshot,
     SprayCommandData,
 )
-from fodiff_core.system.snapshots import frozen_array
+from fodiff_core.system.snapshots import FloatArray, frozen_array
 from fodiff_ros.errors import MessageError
 from fodiff_ros.wire import Message, rosbags_class
 from rosgraph_msgs.msg import Clock
@@ -29,8 +30,7 @@ from std_msgs.msg import Header
 FRAME_ID = "map"
 UNITS = ("nodal", "density")
 # The polygon of a cell converted without it (an actuator's own cell).
-_NO_POLYGON = np.empty((0, 2))
-_NO_POLYGON.flags.writeable = False
+_NO_POLYGON = CellPolygons.of([np.empty((0, 2))])
 
 # rosbags' classes of the messages the nodes send (``fodiff_ros.wire`` encodes them)
 _TIME = rosbags_class("builtin_interfaces/msg/Time")
@@ -252,29 +252,28 @@ def _checked_cells(message: Message) -> list[Message]:
     return cells
 
 
-def _cell_report(cell: Message, with_polygon: bool = True) -> CellReport:
-    polygon = _NO_POLYGON
-    if with_polygon:
-        coordinates = np.frombuffer(cell.polygon, dtype=np.float64)
-        if coordinates.size % 2 or not np.isfinite(coordinates).all():
-            raise MessageError(
-                f"polygon of robot {cell.robot_id} is not finite (x, y) pairs: "
-                f"{coordinates.size} values"
-            )
-        polygon = coordinates.reshape(-1, 2).copy()
-        polygon.flags.writeable = False
+def _polygon(cell: Message) -> FloatArray:
+    coordinates = np.frombuffer(cell.polygon, dtype=np.float64)
+    if coordinates.size % 2 or not np.isfinite(coordinates).all():
+        raise MessageError(
+            f"polygon of robot {cell.robot_id} is not finite (x, y) pairs: "
+            f"{coordinates.size} values"
+        )
+    return coordinates.reshape(-1, 2)
+
+
+def _cell_report(cell: Message, polygons: CellPolygons, index: int) -> CellReport:
     return CellReport(
         robot_id=cell.robot_id,
         centroid=_in_square(cell.centroid.x, cell.centroid.y, "centroid"),
         mass=_finite(cell.mass, "mass"),
         mean=_finite(cell.mean_concentration, "mean_concentration"),
-        polygon=polygon,
+        polygons=polygons,
+        index=index,
     )
 
 
-def coverage_snapshot(
-    message: Message, dt: float, robot_id: int | None = None
-) -> CoverageSnapshot:
+def coverage_snapshot(message: Message, dt: float, robot_id: int | None = None) -> CoverageSnapshot:
     """Coverage snapshot of a CoverageState; with ``robot_id``, of that robot's cell only.
 
     An actuator uses its own cell's centroid, mass and mean only, so only those are
@@ -287,12 +286,16 @@ def coverage_snapshot(
             square, non-finite values.
     """
     cells = _checked_cells(message)
-    if robot_id is not None:
-        cells = [cell for cell in cells if cell.robot_id == robot_id]
+    if robot_id is None:
+        polygons = CellPolygons.of([_polygon(cell) for cell in cells])
+        reports = tuple(_cell_report(cell, polygons, n) for n, cell in enumerate(cells))
+    else:
+        own = [cell for cell in cells if cell.robot_id == robot_id]
+        reports = tuple(_cell_report(cell, _NO_POLYGON, 0) for cell in own)
     return CoverageSnapshot(
         step=message.step,
         t=message.step * dt,
         refreshed=message.centroids_refreshed,
         unit=message.unit,
-        cells=tuple(_cell_report(cell, with_polygon=robot_id is None) for cell in cells),
+        cells=reports,
     )

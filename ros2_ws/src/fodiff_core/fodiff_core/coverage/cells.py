@@ -21,23 +21,16 @@ def _sum_by(labels: IntArray, weights: FloatArray, m: int) -> FloatArray:
     return cast(FloatArray, np.bincount(labels, weights, m))
 
 
-def nearest(x: FloatArray, y: FloatArray, robots: FloatArray) -> tuple[IntArray, FloatArray]:
-    """Label each point ``(x, y)`` with its nearest robot and return the squared distance to it.
+def nearest(distance2: FloatArray) -> tuple[IntArray, FloatArray]:
+    """Label each point with its nearest robot and return the squared distance to it.
 
-    Ties go to the lowest robot index (a later robot must be strictly closer to take a
-    point), so a point on the bisector of robots ``i < j`` belongs to ``V_i``, the closure
-    of eq. (11)'s open cell. A loop over the few robots beats ``argmin`` along a short axis.
+    ``distance2`` is the ``(m, n)`` matrix of squared distances of robot ``i`` to point
+    ``p``. Ties go to the lowest robot index (``argmin`` takes the first minimum), so a point
+    on the bisector of robots ``i < j`` belongs to ``V_i``, the closure of eq. (11)'s open
+    cell.
     """
-    dx = x - robots[:, 0:1]
-    dy = y - robots[:, 1:2]
-    d2 = dx * dx + dy * dy
-    labels = np.zeros(x.shape[0], dtype=np.intp)
-    best = d2[0].copy()
-    for j in range(1, robots.shape[0]):
-        closer = d2[j] < best
-        np.copyto(labels, j, where=closer)
-        np.copyto(best, d2[j], where=closer)
-    return labels, best
+    labels = cast(IntArray, np.argmin(distance2, axis=0))
+    return labels, distance2[labels, np.arange(distance2.shape[1])]
 
 
 def mass_and_centroid(

@@ -32,6 +32,18 @@ def _frozen(array: FloatArray) -> FloatArray:
     return array
 
 
+def _axes(x: FloatArray, y: FloatArray) -> tuple[FloatArray, FloatArray] | None:
+    """The grid axes (abscissae, ordinates) if the points are their row-major product."""
+    columns, rows = np.unique(x), np.unique(y)
+    if columns.size * rows.size != x.size:
+        return None
+    if np.array_equal(x, np.tile(columns, rows.size)) and np.array_equal(
+        y, np.repeat(rows, columns.size)
+    ):
+        return _frozen(columns), _frozen(rows)
+    return None
+
+
 @dataclass(frozen=True, eq=False)
 class CellStats:
     """What the coordinator reports per robot cell.
@@ -86,7 +98,7 @@ class SensorLayout:
         area: Area each sensor stands for: a scalar (uniform grid) or ``(n,)`` weights >= 0.
     """
 
-    __slots__ = ("_area", "_points", "_x", "_y")
+    __slots__ = ("_area", "_axes", "_points", "_x", "_y")
 
     def __init__(self, points: npt.ArrayLike, area: npt.ArrayLike) -> None:
         positions = as_positions("points", points, in_square=True)
@@ -94,6 +106,7 @@ class SensorLayout:
         self._x = _frozen(np.ascontiguousarray(positions[:, 0]))
         self._y = _frozen(np.ascontiguousarray(positions[:, 1]))
         self._area = _frozen(as_nonnegative("area", area, positions.shape[0]).copy())
+        self._axes = _axes(self._x, self._y)
 
     @property
     def points(self) -> FloatArray:
@@ -115,10 +128,25 @@ class SensorLayout:
         """``(n,)`` area of each sensor (read-only)."""
         return self._area
 
+    def distance2(self, robots: FloatArray) -> FloatArray:
+        """``(m, n)`` squared distance ``dx * dx + dy * dy`` of each robot to each sensor.
+
+        All robots at once. On a grid of sensors (the field's) the squares are taken per
+        grid line and added per sensor: the same floats with a third of the work.
+        """
+        if self._axes is None:
+            dx = self._x - robots[:, 0:1]
+            dy = self._y - robots[:, 1:2]
+            return dx * dx + dy * dy
+        columns, rows = self._axes
+        dx = columns - robots[:, 0:1]
+        dy = rows - robots[:, 1:2]
+        d2 = (dx * dx)[:, np.newaxis, :] + (dy * dy)[:, :, np.newaxis]
+        return d2.reshape(robots.shape[0], self._x.shape[0])
+
     def partition(self, robots: npt.ArrayLike) -> IntArray:
         """Index of the nearest robot per sensor (eq. 11), ties to the lowest index."""
-        labels, _ = cells.nearest(self._x, self._y, as_positions("robots", robots))
-        return labels
+        return self.assign(robots).labels
 
     def weights(self, density: npt.ArrayLike) -> FloatArray:
         """CVT weights ``max(phi, 0) * area`` per sensor (``density`` in points order)."""
@@ -128,7 +156,7 @@ class SensorLayout:
     def assign(self, robots: npt.ArrayLike) -> Assignment:
         """Each sensor's nearest robot (eq. 11): what ``stats`` needs besides the density."""
         positions = as_positions("robots", robots)
-        labels, distance2 = cells.nearest(self._x, self._y, positions)
+        labels, distance2 = cells.nearest(self.distance2(positions))
         return Assignment(robots=positions, labels=labels, distance2=distance2)
 
     def stats(
@@ -159,9 +187,7 @@ class SensorLayout:
 
     def coverage_cost(self, density: npt.ArrayLike, robots: npt.ArrayLike) -> float:
         """H of eq. (15): sum over cells of rho * |p - l_i|^2 * area."""
-        weights = self.weights(density)
-        _, distance2 = cells.nearest(self._x, self._y, as_positions("robots", robots))
-        return cells.cost(weights, distance2)
+        return cells.cost(self.weights(density), self.assign(robots).distance2)
 
 
 def partition(points: npt.ArrayLike, robots: npt.ArrayLike) -> IntArray:

@@ -84,7 +84,7 @@ def lloyd(
     weights = layout.weights(density)
     x, y = layout.x, layout.y
     generators = as_positions("robots", robots).copy()
-    labels, distance2 = cells.nearest(x, y, generators)
+    labels, distance2 = cells.nearest(layout.distance2(generators))
     history = [generators]
     costs = [cells.cost(weights, distance2)]
     moves: list[float] = []
@@ -92,7 +92,7 @@ def lloyd(
         _, generators = cells.mass_and_centroid(weights, x, y, labels, generators)  # eq. (13)
         step = generators - history[-1]
         moves.append(float(np.sqrt((step * step).sum(axis=1)).max()))
-        labels, distance2 = cells.nearest(x, y, generators)  # eq. (11)
+        labels, distance2 = cells.nearest(layout.distance2(generators))  # eq. (11)
         history.append(generators)
         costs.append(cells.cost(weights, distance2))  # eq. (15)
     return LloydResult(

@@ -1,7 +1,12 @@
 """Exact Voronoi cells (eq. 11) clipped to the unit square, as counter-clockwise polygons.
 
-Cell i is the unit square cut by the half-plane ``{l : |l - l_i| <= |l - l_j|}`` of every
-other robot j, one convex clip each. Conventions:
+Cell i is the unit square cut by the half-plane ``{l : |l - l_i| <= |l - l_j|}`` of other
+robots j, one convex clip each. Only robots that can cut the cell are used, nearest first:
+the bisector of a robot at distance d lies d / 2 from robot i, so once d exceeds twice the
+distance to the cell's farthest vertex no farther robot can cut it. A cell thus sees its few
+neighbours (about six), not all m - 1 robots: the polygons of m robots cost O(m) clips,
+in plain floats (a cell has a handful of vertices, where numpy's per-call cost dominates).
+Conventions:
 
 * Coincident robots: the lowest index owns the cell; a robot equal to a lower-index robot
   gets an empty ``(0, 2)`` polygon (as in ``partition``, which gives it no sensor).
@@ -34,7 +39,7 @@ _SQUARE: list[Point] = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
 def _clip(polygon: list[Point], normal: Point, offset: float) -> list[Point]:
     """Part of the convex CCW ``polygon`` where ``normal . l <= offset`` (|normal| = 1).
 
-    Plain floats: a cell has a handful of vertices, where numpy's per-call cost dominates.
+    Returns ``polygon`` itself when the line does not cut it.
     """
     nx, ny = normal
     side = [px * nx + py * ny - offset for px, py in polygon]
@@ -53,21 +58,34 @@ def _clip(polygon: list[Point], normal: Point, offset: float) -> list[Point]:
     return clipped
 
 
-def _cell(robots: list[Point], i: int) -> FloatArray:
+def _reach(polygon: list[Point], here: Point) -> float:
+    """Distance from ``here`` to the farthest vertex of ``polygon``."""
+    px, py = here
+    return max(math.hypot(x - px, y - py) for x, y in polygon)
+
+
+def _cell(robots: list[Point], i: int, nearest: list[int], distance: list[float]) -> FloatArray:
+    """Cell of robot ``i``; ``nearest`` orders the others by ``distance`` from it."""
     here = robots[i]
     if robots.index(here) < i:
         return np.empty((0, 2))
     px, py = here
     polygon = _SQUARE
-    for qx, qy in robots:
-        if (qx, qy) == here:
+    reach = _reach(polygon, here)
+    for j in nearest:
+        length = distance[j]
+        if length > 2.0 * (reach + 2 * _EPS):  # this bisector and all farther ones miss
+            break
+        if length == 0.0:  # coincident: no bisector
             continue
-        length = math.hypot(qx - px, qy - py)
+        qx, qy = robots[j]
         nx, ny = (qx - px) / length, (qy - py) / length
         # bisector of l_i and l_j: normal . l <= normal . (l_i + l_j) / 2   (eq. 11)
-        polygon = _clip(polygon, (nx, ny), (nx * (px + qx) + ny * (py + qy)) / 2.0)
-        if len(polygon) < 3:
-            return np.empty((0, 2))
+        clipped = _clip(polygon, (nx, ny), (nx * (px + qx) + ny * (py + qy)) / 2.0)
+        if clipped is not polygon:
+            if len(clipped) < 3:
+                return np.empty((0, 2))
+            polygon, reach = clipped, _reach(clipped, here)
     return np.array(polygon, dtype=np.float64)
 
 
@@ -80,5 +98,11 @@ def cell_polygons(robots: npt.ArrayLike) -> list[FloatArray]:
     Returns:
         One polygon per robot, in robot order; ``(0, 2)`` for an empty cell.
     """
-    positions = [(float(x), float(y)) for x, y in as_positions("robots", robots)]
-    return [_cell(positions, i) for i in range(len(positions))]
+    positions = as_positions("robots", robots)
+    towards = positions[np.newaxis, :, :] - positions[:, np.newaxis, :]  # [i, j] = l_j - l_i
+    length = np.hypot(towards[..., 0], towards[..., 1])
+    np.fill_diagonal(length, np.inf)  # a robot never cuts its own cell
+    order = np.argsort(length, axis=1, kind="stable")[:, :-1].tolist()
+    distance = length.tolist()
+    points = [(float(x), float(y)) for x, y in positions.tolist()]
+    return [_cell(points, i, order[i], distance[i]) for i in range(len(points))]

@@ -19,6 +19,7 @@ from fodiff_core.system.coordinator_step import CoordinatorStep, Partition
 from fodiff_core.system.field_step import FieldStep
 from fodiff_core.system.snapshots import (
     ActuatorSnapshot,
+    CellPolygons,
     CellReport,
     CoverageSnapshot,
     FieldSnapshot,
@@ -30,6 +31,7 @@ __all__ = [
     "SOURCES",
     "ActuatorSnapshot",
     "ActuatorStep",
+    "CellPolygons",
     "CellReport",
     "CoordinatorStep",
     "CoverageSnapshot",

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 import numpy.typing as npt
@@ -14,11 +15,10 @@ from fodiff_core.pde import Grid
 from fodiff_core.scenario import Scenario
 from fodiff_core.system.builders import sensor_area
 from fodiff_core.system.snapshots import (
+    CellPolygons,
     CellReport,
     CoverageSnapshot,
-    FloatArray,
     Point,
-    frozen_array,
     point,
 )
 
@@ -31,13 +31,14 @@ class Partition:
         step: k.
         ids: The live robots' ids, increasing.
         assignment: Each sensor's nearest robot; ``assignment.robots`` in ``ids`` order.
-        polygons: Each robot's cell clipped to the unit square, in ``ids`` order.
+        polygons: Each robot's cell clipped to the unit square, in ``ids`` order, made
+            when first read.
     """
 
     step: int
     ids: tuple[int, ...]
     assignment: Assignment
-    polygons: tuple[FloatArray, ...]
+    polygons: CellPolygons
 
 
 class CoordinatorStep:
@@ -83,11 +84,12 @@ class CoordinatorStep:
         if not ids:
             raise StepOrderError(f"step {step}: no live robot to cover the square")
         robots = np.array([point(positions[robot_id]) for robot_id in ids], dtype=np.float64)
+        assignment = self._layout.assign(robots)
         return Partition(
             step=step,
             ids=ids,
-            assignment=self._layout.assign(robots),
-            polygons=tuple(frozen_array(polygon) for polygon in cell_polygons(robots)),
+            assignment=assignment,
+            polygons=CellPolygons(partial(cell_polygons, assignment.robots)),
         )
 
     def cover(self, partition: Partition, sensors: npt.ArrayLike) -> CoverageSnapshot:
@@ -129,7 +131,8 @@ class CoordinatorStep:
                 centroid=self._centroids.get(robot_id, tuple(positions[n])),
                 mass=masses[n],
                 mean=means[n],
-                polygon=partition.polygons[n],
+                polygons=partition.polygons,
+                index=n,
             )
             for n, robot_id in enumerate(ids)
         )

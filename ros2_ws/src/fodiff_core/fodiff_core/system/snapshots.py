@@ -6,7 +6,8 @@ message into a snapshot and back without changing a bit.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
@@ -61,6 +62,46 @@ class FieldSnapshot:
     wasted: float
 
 
+class CellPolygons:
+    """The cell polygons of one step, made by one call when first read.
+
+    The coordinator partitions the sensors every step, but only messages, markers and bags
+    read the polygons; the headless driver and the actuators never do.
+    """
+
+    __slots__ = ("_make", "_polygons")
+
+    def __init__(self, make: Callable[[], Sequence[npt.ArrayLike]]) -> None:
+        """Hold ``make``, which returns every cell's ``(K, 2)`` polygon, in cell order."""
+        self._make: Callable[[], Sequence[npt.ArrayLike]] | None = make
+        self._polygons: tuple[FloatArray, ...] = ()
+
+    @classmethod
+    def of(cls, polygons: Sequence[npt.ArrayLike]) -> CellPolygons:
+        """Polygons known already (e.g. decoded from a message)."""
+        made = cls(lambda: polygons)
+        made._read()
+        return made
+
+    def _read(self) -> tuple[FloatArray, ...]:
+        if self._make is not None:
+            self._polygons = tuple(frozen_array(polygon) for polygon in self._make())
+            self._make = None
+        return self._polygons
+
+    @property
+    def made(self) -> bool:
+        """Whether the polygons have been made (read, or given)."""
+        return self._make is None
+
+    def __getitem__(self, index: int) -> FloatArray:
+        """The polygon of cell ``index`` (read-only), making them all on the first read."""
+        return self._read()[index]
+
+    def __len__(self) -> int:
+        return len(self._read())
+
+
 @dataclass(frozen=True, eq=False)
 class CellReport:
     """One robot's cell at ``t_k`` (RobotCell).
@@ -71,16 +112,25 @@ class CellReport:
         mass: Cell mass (eq. 12), amount.
         mean: Mean concentration over cell ∩ sensing disc (section 4.5), in the
             controllers' unit (nodal ``h^2 phi`` or density ``phi``).
-        polygon: ``(K, 2)`` counter-clockwise cell clipped to the square, read-only;
-            ``(0, 2)`` for an empty cell, and in an actuator's own-cell snapshot, which
-            leaves it out.
+        polygons: The polygons of the step's cells, made when first read.
+        index: This cell's entry in ``polygons``.
     """
 
     robot_id: int
     centroid: Point
     mass: float
     mean: float
-    polygon: FloatArray
+    polygons: CellPolygons = field(repr=False)
+    index: int = 0
+
+    @property
+    def polygon(self) -> FloatArray:
+        """``(K, 2)`` counter-clockwise cell clipped to the square, read-only.
+
+        ``(0, 2)`` for an empty cell, and in an actuator's own-cell snapshot, which leaves
+        it out.
+        """
+        return self.polygons[self.index]
 
 
 @dataclass(frozen=True, eq=False)
@@ -100,6 +150,11 @@ class CoverageSnapshot:
     refreshed: bool
     unit: str
     cells: tuple[CellReport, ...]
+    _by_id: dict[int, CellReport] = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        # every actuator looks its cell up: a dict, not a scan of m cells (m lookups a step)
+        object.__setattr__(self, "_by_id", {report.robot_id: report for report in self.cells})
 
     def cell(self, robot_id: int) -> CellReport:
         """Return the report of ``robot_id``.
@@ -107,10 +162,12 @@ class CoverageSnapshot:
         Raises:
             KeyError: the robot is not in this snapshot (lost, or unknown).
         """
-        for report in self.cells:
-            if report.robot_id == robot_id:
-                return report
-        raise KeyError(f"robot {robot_id} is not in the coverage snapshot of step {self.step}")
+        try:
+            return self._by_id[robot_id]
+        except KeyError:
+            raise KeyError(
+                f"robot {robot_id} is not in the coverage snapshot of step {self.step}"
+            ) from None
 
 
 @dataclass(frozen=True)
