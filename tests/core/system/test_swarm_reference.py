@@ -12,28 +12,19 @@ from pathlib import Path
 
 import numpy as np
 from fodiff_core import driver
-from fodiff_core.scenario import Scenario, preset
+from fodiff_core.scenario import preset, swarm
 
 REFERENCE = Path(__file__).parent / "data" / "swarm16_reference.npz"
 SERIES = ("amount", "l2_norm_nodal", "peak", "wasted", "positions", "centroids", "spray_rates")
 
 
-def swarm(count: int, duration: float) -> Scenario:
-    """The static scenario with ``count`` robots on a regular grid at (i + 1) / (side + 1)."""
-    side = round(count**0.5)
-    axis = [(i + 1) / (side + 1) for i in range(side)]
-    positions = tuple(value for y in axis for x in axis for value in (x, y))
-    static = preset("static")
-    return dataclasses.replace(
-        static,
-        robots=dataclasses.replace(static.robots, count=count, initial_positions=positions),
-        run=dataclasses.replace(static.run, duration=duration),
-    )
-
-
 def compute() -> dict[str, np.ndarray]:
     """The recorded series of the run, by the code under test."""
-    result = driver.run(swarm(16, 1.4))
+    static = preset("static")
+    scenario = swarm(static, 16)
+    result = driver.run(
+        dataclasses.replace(scenario, run=dataclasses.replace(static.run, duration=1.4))
+    )
     return {name: getattr(result, name) for name in SERIES}
 
 

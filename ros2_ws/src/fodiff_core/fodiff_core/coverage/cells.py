@@ -24,13 +24,13 @@ def _sum_by(labels: IntArray, weights: FloatArray, m: int) -> FloatArray:
 def nearest(distance2: FloatArray) -> tuple[IntArray, FloatArray]:
     """Label each point with its nearest robot and return the squared distance to it.
 
-    ``distance2`` is the ``(m, n)`` matrix of squared distances of robot ``i`` to point
-    ``p``. Ties go to the lowest robot index (``argmin`` takes the first minimum), so a point
+    ``distance2`` is the ``(n, m)`` matrix of squared distances of point ``p`` to robot
+    ``i``. Ties go to the lowest robot index (``argmin`` takes the first minimum), so a point
     on the bisector of robots ``i < j`` belongs to ``V_i``, the closure of eq. (11)'s open
     cell.
     """
-    labels = cast(IntArray, np.argmin(distance2, axis=0))
-    return labels, distance2[labels, np.arange(distance2.shape[1])]
+    labels = cast(IntArray, np.argmin(distance2, axis=1))
+    return labels, distance2[np.arange(distance2.shape[0]), labels]
 
 
 def mass_and_centroid(

@@ -129,20 +129,21 @@ class SensorLayout:
         return self._area
 
     def distance2(self, robots: FloatArray) -> FloatArray:
-        """``(m, n)`` squared distance ``dx * dx + dy * dy`` of each robot to each sensor.
+        """``(n, m)`` squared distance ``dx * dx + dy * dy`` of each sensor to each robot.
 
-        All robots at once. On a grid of sensors (the field's) the squares are taken per
-        grid line and added per sensor: the same floats with a third of the work.
+        All robots at once, a sensor's distances contiguous (``argmin`` along a strided axis
+        is several times slower). On a grid of sensors (the field's) the squares are taken
+        per grid line and added per sensor: the same floats with a third of the work.
         """
         if self._axes is None:
-            dx = self._x - robots[:, 0:1]
-            dy = self._y - robots[:, 1:2]
+            dx = self._x[:, np.newaxis] - robots[:, 0]
+            dy = self._y[:, np.newaxis] - robots[:, 1]
             return dx * dx + dy * dy
         columns, rows = self._axes
-        dx = columns - robots[:, 0:1]
-        dy = rows - robots[:, 1:2]
-        d2 = (dx * dx)[:, np.newaxis, :] + (dy * dy)[:, :, np.newaxis]
-        return d2.reshape(robots.shape[0], self._x.shape[0])
+        dx = columns[:, np.newaxis] - robots[:, 0]
+        dy = rows[:, np.newaxis] - robots[:, 1]
+        d2 = (dx * dx)[np.newaxis, :, :] + (dy * dy)[:, np.newaxis, :]
+        return d2.reshape(self._x.shape[0], robots.shape[0])
 
     def partition(self, robots: npt.ArrayLike) -> IntArray:
         """Index of the nearest robot per sensor (eq. 11), ties to the lowest index."""

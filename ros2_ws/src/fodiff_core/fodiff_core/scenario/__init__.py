@@ -16,7 +16,7 @@ from fodiff_core.scenario.model import (
     steps_in,
 )
 from fodiff_core.scenario.params import ParamSpec, ParamType, ParamValue
-from fodiff_core.scenario.presets import PRESETS, preset
+from fodiff_core.scenario.presets import PRESETS, preset, swarm
 from fodiff_core.scenario.yaml_io import (
     export_presets,
     flat_parameters,
@@ -47,4 +47,5 @@ __all__ = [
     "preset",
     "scenario_yaml",
     "steps_in",
+    "swarm",
 ]

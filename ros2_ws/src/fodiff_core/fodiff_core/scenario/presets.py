@@ -8,6 +8,7 @@ that the files still match.
 from __future__ import annotations
 
 import dataclasses
+import math
 
 from fodiff_core.errors import check_choice
 from fodiff_core.scenario.model import Scenario
@@ -50,3 +51,21 @@ def preset(name: str) -> Scenario:
         ParameterError: ``name`` is not a preset.
     """
     return PRESETS[check_choice("scenario", name, tuple(PRESETS))]
+
+
+def swarm(scenario: Scenario, count: int) -> Scenario:
+    """``scenario`` with ``count`` robots started on a regular grid (swarm benchmarks, tests).
+
+    The robots sit row by row at ``((c + 1) / (side + 1), (r + 1) / (side + 1))`` with
+    ``side = ceil(sqrt(count))``; four robots give the paper's 2 x 2 layout at 1/3 and 2/3.
+
+    Raises:
+        ParameterError: ``count`` is outside ``robots.count``'s range.
+    """
+    side = math.isqrt(count - 1) + 1 if count > 0 else 1
+    axis = [(i + 1) / (side + 1) for i in range(side)]
+    cells = [(x, y) for y in axis for x in axis][: max(count, 0)]
+    robots = dataclasses.replace(
+        scenario.robots, count=count, initial_positions=tuple(v for cell in cells for v in cell)
+    )
+    return dataclasses.replace(scenario, robots=robots)

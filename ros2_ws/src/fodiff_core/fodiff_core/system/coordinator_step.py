@@ -19,7 +19,6 @@ from fodiff_core.system.snapshots import (
     CellReport,
     CoverageSnapshot,
     Point,
-    point,
 )
 
 
@@ -83,7 +82,7 @@ class CoordinatorStep:
         ids = tuple(sorted(positions))
         if not ids:
             raise StepOrderError(f"step {step}: no live robot to cover the square")
-        robots = np.array([point(positions[robot_id]) for robot_id in ids], dtype=np.float64)
+        robots = np.array([positions[robot_id] for robot_id in ids], dtype=np.float64)
         assignment = self._layout.assign(robots)
         return Partition(
             step=step,

@@ -1,0 +1,169 @@
+"""Cost of a step with 4, 16 and 64 robots, headless and with all nodes in one process.
+
+The static scenario for ``--duration`` seconds (default 2, 500 steps), robots started on a
+regular grid (``fodiff_core.scenario.swarm``). For each robot count and layout it prints the
+wall time per step and its parts, timed around the step objects both layouts run:
+
+* coverage: ``CoordinatorStep.partition`` and ``cover``;
+* actuators: every ``ActuatorStep.control`` and ``advance``;
+* field: ``FieldStep.state``, ``advance`` and ``settle``;
+* rest: everything else (in one process: the nodes, messages, the bus and the executor).
+
+Headless time is the whole ``driver.run``; in one process, from the monitor's receipt of
+FieldState(0) to that of FieldState(n) (start-up printed apart). The layouts run side by side,
+interleaved ``--repeat`` times (the machine is shared: compare ratios). Targets (swarm issue):
+64 robots at most 3x the step of 4 robots headless; one process within 1.5x of headless at 64.
+
+Run from the repository root, inside the environment (``source scripts/env.sh``):
+    python benchmarks/bench_swarm.py [--repeat N] [--duration S]
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import dataclasses
+import functools
+import os
+import statistics
+import time
+from collections.abc import Callable, Iterator
+from typing import Any
+
+from bench_system import StepClock
+from fodiff_bringup.launch import run_in_process
+from fodiff_core import driver
+from fodiff_core.scenario import Scenario, preset, swarm
+from fodiff_core.system import ActuatorStep, CoordinatorStep, FieldStep
+
+COUNTS = (4, 16, 64)
+PARTS = {
+    "coverage": (CoordinatorStep, ("partition", "cover")),
+    "actuators": (ActuatorStep, ("control", "advance")),
+    "field": (FieldStep, ("state", "advance", "settle")),
+}
+SWARM_TARGET = 3.0  # 64 robots / 4 robots, headless
+GRAPH_TARGET = 1.5  # one process / headless, 64 robots
+
+
+class PartClock:
+    """Seconds spent in each part's methods; a call inside another timed call is not counted."""
+
+    def __init__(self) -> None:
+        self.spent = dict.fromkeys(PARTS, 0.0)
+        self._depth = 0
+
+    def wrap(self, part: str, method: Callable[..., Any]) -> Callable[..., Any]:
+        @functools.wraps(method)
+        def timed(*args: Any, **kwargs: Any) -> Any:
+            self._depth += 1
+            start = time.perf_counter()
+            try:
+                return method(*args, **kwargs)
+            finally:
+                self._depth -= 1
+                if self._depth == 0:
+                    self.spent[part] += time.perf_counter() - start
+
+        return timed
+
+    @contextlib.contextmanager
+    def installed(self) -> Iterator[None]:
+        """Time the step objects' methods while the block runs."""
+        originals = [
+            (cls, name, getattr(cls, name)) for cls, names in PARTS.values() for name in names
+        ]
+        for part, (cls, names) in PARTS.items():
+            for name in names:
+                setattr(cls, name, self.wrap(part, getattr(cls, name)))
+        try:
+            yield
+        finally:
+            for cls, name, method in originals:
+                setattr(cls, name, method)
+
+
+@dataclasses.dataclass(frozen=True)
+class Timing:
+    """One run of one layout: stepping wall seconds, their parts, and the whole call."""
+
+    stepping: float
+    parts: dict[str, float]
+    total: float
+
+
+def headless(scenario: Scenario) -> Timing:
+    clock = PartClock()
+    with clock.installed():
+        start = time.perf_counter()
+        driver.run(scenario)
+        seconds = time.perf_counter() - start
+    return Timing(seconds, clock.spent, seconds)
+
+
+def one_process(scenario: Scenario) -> Timing:
+    steps, clock = StepClock(scenario.n_steps), PartClock()
+    with clock.installed():
+        start = time.perf_counter()
+        outcome = run_in_process(scenario, progress=steps, wall_timeout=600.0, metrics_only=True)
+        total = time.perf_counter() - start
+    if not outcome.complete or outcome.failures:
+        raise RuntimeError(f"one process failed: {outcome.failures}")
+    # the parts over the whole run: start-up computes nothing but ActuatorState(0)
+    return Timing(steps.stepping(), clock.spent, total)
+
+
+LAYOUTS: dict[str, Callable[[Scenario], Timing]] = {
+    "headless": headless,
+    "one process": one_process,
+}
+
+
+def main() -> None:
+    """Run every robot count and layout, interleaved; print medians per step and the ratios."""
+    options = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    options.add_argument("--repeat", type=int, default=1, help="runs of each (default 1)")
+    options.add_argument("--duration", type=float, default=2.0, help="simulated s (default 2)")
+    arguments = options.parse_args()
+    os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    os.environ["ROS_DOMAIN_ID"] = str(1 + os.getpid() % 9)  # as bench_system.py: not 0, 10+
+    static = preset("static")
+    scenarios = {
+        count: dataclasses.replace(
+            swarm(static, count), run=dataclasses.replace(static.run, duration=arguments.duration)
+        )
+        for count in COUNTS
+    }
+    runs: dict[tuple[int, str], list[Timing]] = {}
+    for _ in range(arguments.repeat):
+        for count, scenario in scenarios.items():
+            for name, layout in LAYOUTS.items():
+                runs.setdefault((count, name), []).append(layout(scenario))
+    n_steps = scenarios[COUNTS[0]].n_steps
+    print(
+        f"static, {arguments.duration} s ({n_steps} steps), robots on a regular grid, "
+        f"median of {arguments.repeat}; ms per step"
+    )
+    header = "".join(f"{part:>10}" for part in (*PARTS, "rest"))
+    print(f"{'robots':>6}  {'layout':>11}  {'step':>7}{header}  {'total s':>8}")
+    step: dict[tuple[int, str], float] = {}
+    for (count, name), timings in runs.items():
+        per_step = statistics.median(t.stepping for t in timings) / n_steps * 1e3
+        parts = {p: statistics.median(t.parts[p] for t in timings) / n_steps * 1e3 for p in PARTS}
+        rest = per_step - sum(parts.values())
+        total = statistics.median(t.total for t in timings)
+        step[count, name] = per_step
+        cells = "".join(f"{value:10.3f}" for value in (*parts.values(), rest))
+        print(f"{count:>6}  {name:>11}  {per_step:7.3f}{cells}  {total:8.2f}")
+    swarm_ratio = step[64, "headless"] / step[4, "headless"]
+    graph_ratio = step[64, "one process"] / step[64, "headless"]
+    for label, ratio, target in (
+        ("64 / 4 robots, headless", swarm_ratio, SWARM_TARGET),
+        ("one process / headless, 64 robots", graph_ratio, GRAPH_TARGET),
+    ):
+        verdict = "met" if ratio <= target else "NOT met"
+        print(f"target {label} <= {target:g}: {verdict} ({ratio:.2f})")
+
+
+if __name__ == "__main__":
+    main()
