@@ -262,14 +262,14 @@ def _polygon(cell: Message) -> FloatArray:
     return coordinates.reshape(-1, 2)
 
 
-def _cell_report(cell: Message, polygons: CellPolygons, index: int) -> CellReport:
+def _cell_report(cell: Message, polygons: CellPolygons, entry: int) -> CellReport:
     return CellReport(
         robot_id=cell.robot_id,
         centroid=_in_square(cell.centroid.x, cell.centroid.y, "centroid"),
         mass=_finite(cell.mass, "mass"),
         mean=_finite(cell.mean_concentration, "mean_concentration"),
         polygons=polygons,
-        index=index,
+        entry=entry,
     )
 
 

@@ -131,7 +131,7 @@ class CoordinatorStep:
                 mass=masses[n],
                 mean=means[n],
                 polygons=partition.polygons,
-                index=n,
+                entry=n,
             )
             for n, robot_id in enumerate(ids)
         )

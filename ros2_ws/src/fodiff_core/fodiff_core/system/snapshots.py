@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -102,9 +103,11 @@ class CellPolygons:
         return len(self._read())
 
 
-@dataclass(frozen=True, eq=False)
-class CellReport:
+class CellReport(NamedTuple):
     """One robot's cell at ``t_k`` (RobotCell).
+
+    A named tuple: the coordinator makes one per robot every step, at half the cost of a
+    frozen dataclass.
 
     Attributes:
         robot_id: The robot.
@@ -113,15 +116,15 @@ class CellReport:
         mean: Mean concentration over cell ∩ sensing disc (section 4.5), in the
             controllers' unit (nodal ``h^2 phi`` or density ``phi``).
         polygons: The polygons of the step's cells, made when first read.
-        index: This cell's entry in ``polygons``.
+        entry: This cell's place in ``polygons``.
     """
 
     robot_id: int
     centroid: Point
     mass: float
     mean: float
-    polygons: CellPolygons = field(repr=False)
-    index: int = 0
+    polygons: CellPolygons
+    entry: int = 0
 
     @property
     def polygon(self) -> FloatArray:
@@ -130,7 +133,7 @@ class CellReport:
         ``(0, 2)`` for an empty cell, and in an actuator's own-cell snapshot, which leaves
         it out.
         """
-        return self.polygons[self.index]
+        return self.polygons[self.entry]
 
 
 @dataclass(frozen=True, eq=False)
