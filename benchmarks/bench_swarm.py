@@ -9,6 +9,10 @@ wall time per step and its parts, timed around the step objects both layouts run
 * field: ``FieldStep.state``, ``advance`` and ``settle``;
 * rest: everything else (in one process: the nodes, messages, the bus and the executor).
 
+Then, for each robot count, what CoverageState costs between processes (warm, best of
+several): its CDR size, the polygons, the coordinator's encoding, the decoding, an actuator's
+own-cell conversion and a full one (the monitor's, a bag reader's).
+
 Headless time is the whole ``driver.run``; in one process, from the monitor's receipt of
 FieldState(0) to that of FieldState(n) (start-up printed apart). The layouts run side by side,
 interleaved ``--repeat`` times (the machine is shared: compare ratios). Targets (swarm issue):
@@ -27,14 +31,18 @@ import functools
 import os
 import statistics
 import time
+import timeit
 from collections.abc import Callable, Iterator
 from typing import Any
 
 from bench_system import StepClock
 from fodiff_bringup.launch import run_in_process
 from fodiff_core import driver
+from fodiff_core.coverage import cell_polygons
 from fodiff_core.scenario import Scenario, preset, swarm
 from fodiff_core.system import ActuatorStep, CoordinatorStep, FieldStep
+from fodiff_msgs.msg import CoverageState
+from fodiff_ros import convert, wire
 
 COUNTS = (4, 16, 64)
 PARTS = {
@@ -113,6 +121,36 @@ def one_process(scenario: Scenario) -> Timing:
     return Timing(steps.stepping(), clock.spent, total)
 
 
+def best_us(call: Callable[[], object], number: int = 20) -> float:
+    """Best time of one call over 5 repeats of ``number`` calls, in microseconds."""
+    return min(timeit.repeat(call, number=number, repeat=5)) / number * 1e6
+
+
+def coverage_state_costs(scenario: Scenario) -> dict[str, float]:
+    """CoverageState of the robots at t = 0.2 s: its bytes, and what making and reading it cost.
+
+    Returns the size in bytes and, in microseconds: ``polygons`` (``cell_polygons``),
+    ``encode`` (message and CDR of a snapshot whose polygons are made), ``decode`` (CDR to
+    rosbags' message), ``own cell`` (decode and an actuator's own-cell conversion) and
+    ``all cells`` (decode and the full conversion, as the monitor and bag readers do).
+    """
+    short = dataclasses.replace(scenario, run=dataclasses.replace(scenario.run, duration=0.2))
+    robots = driver.run(short).positions[-1]
+    coordinator = CoordinatorStep(scenario)
+    snapshot = coordinator.update(0, FieldStep(scenario).state().sensors, dict(enumerate(robots)))
+    dt, dt_ns = scenario.field.dt, convert.step_nanoseconds(scenario.field.dt)
+    name = wire.type_name(CoverageState)
+    data = wire.encode(convert.coverage_state_msg(snapshot, dt_ns))  # makes the polygons
+    return {
+        "bytes": len(data),
+        "polygons": best_us(lambda: cell_polygons(robots)),
+        "encode": best_us(lambda: wire.encode(convert.coverage_state_msg(snapshot, dt_ns))),
+        "decode": best_us(lambda: wire.decode(data, name)),
+        "own cell": best_us(lambda: convert.coverage_snapshot(wire.decode(data, name), dt, 0)),
+        "all cells": best_us(lambda: convert.coverage_snapshot(wire.decode(data, name), dt)),
+    }
+
+
 LAYOUTS: dict[str, Callable[[Scenario], Timing]] = {
     "headless": headless,
     "one process": one_process,
@@ -155,6 +193,12 @@ def main() -> None:
         step[count, name] = per_step
         cells = "".join(f"{value:10.3f}" for value in (*parts.values(), rest))
         print(f"{count:>6}  {name:>11}  {per_step:7.3f}{cells}  {total:8.2f}")
+    print("CoverageState at t = 0.2 s: bytes, then us per call (warm, best of 5)")
+    costs = {count: coverage_state_costs(scenario) for count, scenario in scenarios.items()}
+    columns = list(costs[COUNTS[0]])
+    print(f"{'robots':>6}" + "".join(f"  {column:>9}" for column in columns))
+    for count, row in costs.items():
+        print(f"{count:>6}" + "".join(f"  {row[column]:9.0f}" for column in columns))
     swarm_ratio = step[64, "headless"] / step[4, "headless"]
     graph_ratio = step[64, "one process"] / step[64, "headless"]
     for label, ratio, target in (

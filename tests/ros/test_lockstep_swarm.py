@@ -1,0 +1,62 @@
+"""Swarms on the graph: 16 and 64 robots give the headless driver's numbers bit for bit."""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from functools import cache
+
+import numpy as np
+import pytest
+from fodiff_bringup.launch import run_in_process, run_processes
+from fodiff_core import driver
+from fodiff_core.driver import RunResult
+from fodiff_core.scenario import Scenario, preset, swarm
+from fodiff_testing.runs import SHORT_DURATION, assert_identical
+
+pytestmark = pytest.mark.ros
+
+# One process per node: 18 processes on this machine's 2 cores. The run crosses t_on
+# (k = 250) and the first coverage refresh; generous waits, as the machine is shared.
+PROCESSES_DURATION = 1.08
+SLOW_WAITS = ("-p", "lockstep.timeout:=30.0", "-p", "lockstep.startup_timeout:=300.0")
+
+
+@cache
+def swarm_scenario(count: int, duration: float = SHORT_DURATION) -> Scenario:
+    """The static scenario with ``count`` robots on a regular grid, cut to ``duration``."""
+    static = preset("static")
+    return dataclasses.replace(
+        swarm(static, count), run=dataclasses.replace(static.run, duration=duration)
+    )
+
+
+@cache
+def reference(count: int, duration: float = SHORT_DURATION) -> RunResult:
+    """The headless driver's run of ``swarm_scenario(count, duration)``."""
+    return driver.run(swarm_scenario(count, duration))
+
+
+@pytest.mark.parametrize("count", [16, 64])
+def test_swarm_in_one_process_equals_headless_driver(count: int) -> None:
+    outcome = run_in_process(swarm_scenario(count), wall_timeout=300.0)
+    assert outcome.complete, outcome.failures
+    assert outcome.failures == []
+    assert_identical(outcome.result, reference(count))
+    # guard: every robot moved and sprayed after t_on, so the identity is not of zeros
+    result = reference(count)
+    assert not np.isnan(result.positions).any()
+    assert np.all(np.any(result.positions[-1] != result.positions[0], axis=1))
+    assert np.all(result.spray_rates[251:] < 0)
+
+
+@pytest.mark.slow
+def test_sixteen_robots_one_process_per_node_equal_headless_driver() -> None:
+    start = time.monotonic()
+    outcome = run_processes(
+        swarm_scenario(16, PROCESSES_DURATION), ros_arguments=SLOW_WAITS, wall_timeout=900.0
+    )
+    assert outcome.failures == []
+    assert outcome.complete
+    assert_identical(outcome.result, reference(16, PROCESSES_DURATION))
+    print(f"16 robots, one process per node: {time.monotonic() - start:.1f} s wall")
