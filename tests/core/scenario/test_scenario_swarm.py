@@ -11,8 +11,11 @@ def test_four_robots_take_the_papers_two_by_two_layout() -> None:
     static = preset("static")
     robots = swarm(static, 4).robots
     assert robots.positions() == ((1 / 3, 1 / 3), (2 / 3, 1 / 3), (1 / 3, 2 / 3), (2 / 3, 2 / 3))
-    # the defaults are the same layout, rounded: 0.33 and 0.66
-    assert robots.initial_positions == pytest.approx(static.robots.initial_positions, abs=0.01)
+    # the defaults are the same points, rounded to 0.33 and 0.66 (numbered column by column)
+    paper = sorted(static.robots.positions())
+    assert [x for pair in sorted(robots.positions()) for x in pair] == pytest.approx(
+        [x for pair in paper for x in pair], abs=0.01
+    )
 
 
 def test_robots_fill_the_grid_row_by_row() -> None:
