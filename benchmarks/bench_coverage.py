@@ -1,11 +1,12 @@
-"""Speed of the coverage kernels at the paper's size (29 x 29 sensors, 4 robots), side by side.
+"""Speed of the coverage kernels, 29 x 29 sensors, the paper's 4 robots and 16 and 64, side by side.
 
 Prints microseconds per call (best of several repeats) and ratios between:
 
 * ``SensorLayout.cell_stats`` (layout validated once, as the coordinator uses it),
   the one-shot ``cell_stats``, and a plain reference (``argmin`` over robots, then one
   boolean mask per robot);
-* ``cell_polygons`` (plain-float half-plane clipping) and two scipy.spatial routes:
+* ``cell_polygons`` (plain-float half-plane clipping by the robots that can cut each cell,
+  nearest first) and two scipy.spatial routes:
   ``HalfspaceIntersection`` per cell and ``Voronoi`` of the robots mirrored in the walls
   (both need robots strictly inside the square, which this benchmark uses).
 
@@ -70,17 +71,19 @@ def mirrored_voronoi_polygons(robots: np.ndarray) -> list[np.ndarray]:
     return [diagram.vertices[diagram.regions[diagram.point_region[i]]] for i in range(len(robots))]
 
 
-def main() -> None:
-    """Print the timings and ratios."""
-    axis = np.arange(1, 30) / 30
+def swarm_robots(count: int) -> np.ndarray:
+    """``count`` robots on a jittered regular grid, strictly inside the square."""
+    side = round(count**0.5)
+    axis = (np.arange(side) + 1.0) / (side + 1)
     xx, yy = np.meshgrid(axis, axis)
-    points = np.column_stack([xx.ravel(), yy.ravel()])
-    area = 1 / 900
-    rng = np.random.default_rng(7)
-    density = rng.random(len(points))
-    robots = np.array([[0.2, 0.3], [0.7, 0.15], [0.45, 0.8], [0.85, 0.7]])
-    layout = SensorLayout(points, area)
+    jitter = np.random.default_rng(count).normal(0.0, 0.2 / (side + 1), (count, 2))
+    return np.clip(np.column_stack([xx.ravel(), yy.ravel()]) + jitter, 0.01, 0.99)
 
+
+def compare(points: np.ndarray, density: np.ndarray, area: float, robots: np.ndarray) -> None:
+    """Check the routes agree for ``robots``, then print their timings and ratios."""
+    m = len(robots)
+    layout = SensorLayout(points, area)
     expected = layout.cell_stats(density, robots, 0.2)
     mass, centroid, mean = reference_stats(points, density, area, robots, 0.2)
     assert np.allclose(expected.mass, mass)
@@ -91,23 +94,34 @@ def main() -> None:
         for mine, theirs in zip(exact, other, strict=True):
             assert len(mine) == len(theirs)
 
-    n = 2000
+    n = 2000 // m
     layout_us = best_us(lambda: layout.cell_stats(density, robots, 0.2), n)
     free_us = best_us(lambda: cell_stats(points, density, area, robots, 0.2), n)
     ref_us = best_us(lambda: reference_stats(points, density, area, robots, 0.2), n)
-    print("cell_stats, 841 sensors, 4 robots (us per call)")
+    print(f"cell_stats, 841 sensors, {m} robots (us per call)")
     print(f"  SensorLayout.cell_stats   {layout_us:8.1f}")
     print(f"  cell_stats (one-shot)     {free_us:8.1f}   x{free_us / layout_us:.2f} of layout")
     print(f"  reference (argmin+masks)  {ref_us:8.1f}   x{ref_us / layout_us:.2f} of layout")
 
-    n = 300
+    n = 300 // m
     ours_us = best_us(lambda: cell_polygons(robots), n)
     half_us = best_us(lambda: halfspace_polygons(robots), n)
     mirror_us = best_us(lambda: mirrored_voronoi_polygons(robots), n)
-    print("cell_polygons, 4 robots (us per call)")
+    print(f"cell_polygons, {m} robots (us per call)")
     print(f"  cell_polygons (clipping)  {ours_us:8.1f}")
     print(f"  HalfspaceIntersection     {half_us:8.1f}   x{half_us / ours_us:.2f} of clipping")
     print(f"  mirrored Voronoi          {mirror_us:8.1f}   x{mirror_us / ours_us:.2f} of clipping")
+
+
+def main() -> None:
+    """Print the timings and ratios for the paper's 4 robots and for 16 and 64."""
+    axis = np.arange(1, 30) / 30
+    xx, yy = np.meshgrid(axis, axis)
+    points = np.column_stack([xx.ravel(), yy.ravel()])
+    density = np.random.default_rng(7).random(len(points))
+    paper = np.array([[0.2, 0.3], [0.7, 0.15], [0.45, 0.8], [0.85, 0.7]])
+    for robots in (paper, swarm_robots(16), swarm_robots(64)):
+        compare(points, density, 1 / 900, robots)
 
 
 if __name__ == "__main__":
