@@ -8,7 +8,7 @@ from fodiff_core.coverage import cell_polygons, cell_stats
 from fodiff_core.errors import StepOrderError
 from fodiff_core.pde import Grid
 from fodiff_core.scenario import PRESETS, Scenario
-from fodiff_core.system import CoordinatorStep
+from fodiff_core.system import CellPolygons, CoordinatorStep
 
 GRID = Grid()
 POINTS = GRID.sensor_positions()
@@ -169,3 +169,22 @@ def test_a_partition_of_another_step_is_refused():
     coordinator.cover(stale, _density(0))
     with pytest.raises(StepOrderError, match="coverage update for step 0; expected step 1"):
         coordinator.cover(stale, _density(0))
+
+
+def test_cell_polygons_are_equal_by_value_and_made_once():
+    made = []
+
+    def make():
+        made.append(1)
+        return [np.zeros((0, 2)), np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])]
+
+    lazy = CellPolygons(make)
+    assert not lazy.made
+    assert made == []
+    assert lazy == CellPolygons.of(make())  # reads lazy: made now, by one call
+    assert lazy.made
+    assert made == [1, 1]
+    assert lazy[1].shape == (3, 2)
+    assert made == [1, 1]
+    assert lazy != CellPolygons.of([np.zeros((0, 2)), np.array([[0.0, 0.0], [1.0, 0.0]])])
+    assert lazy != CellPolygons.of([np.zeros((0, 2))])

@@ -99,8 +99,16 @@ class CellPolygons:
         """The polygon of cell ``index`` (read-only), making them all on the first read."""
         return self._read()[index]
 
-    def __len__(self) -> int:
-        return len(self._read())
+    def __eq__(self, other: object) -> bool:
+        """Equal polygons, vertex for vertex (as a snapshot and its message's conversion)."""
+        if not isinstance(other, CellPolygons):
+            return NotImplemented
+        mine, theirs = self._read(), other._read()
+        return len(mine) == len(theirs) and all(
+            np.array_equal(a, b) for a, b in zip(mine, theirs, strict=True)
+        )
+
+    __hash__ = None  # type: ignore[assignment]  # equal by value, not hashable
 
 
 class CellReport(NamedTuple):
