@@ -4,11 +4,11 @@ import dataclasses
 
 import numpy as np
 import pytest
-from fodiff_core.coverage import cell_stats
+from fodiff_core.coverage import cell_polygons, cell_stats
 from fodiff_core.errors import StepOrderError
 from fodiff_core.pde import Grid
 from fodiff_core.scenario import PRESETS, Scenario
-from fodiff_core.system import CoordinatorStep
+from fodiff_core.system import CellPolygons, CoordinatorStep
 
 GRID = Grid()
 POINTS = GRID.sensor_positions()
@@ -106,6 +106,26 @@ def test_polygons_tile_the_square_counter_clockwise():
     assert sum(areas) == pytest.approx(1.0, abs=1e-12)
 
 
+def test_polygons_are_made_only_when_first_read():
+    coordinator = CoordinatorStep(Scenario())
+    partition = coordinator.partition(0, _positions(0))
+    snapshot = coordinator.cover(partition, _density(0))
+    assert not partition.polygons.made  # the statistics need no polygon
+    expected = cell_polygons(np.array(list(_positions(0).values())))
+    np.testing.assert_array_equal(snapshot.cell(2).polygon, expected[2])
+    assert partition.polygons.made
+    for cell, polygon in zip(snapshot.cells, expected, strict=True):
+        np.testing.assert_array_equal(cell.polygon, polygon)
+        assert not cell.polygon.flags.writeable
+
+
+def test_a_robot_missing_from_the_snapshot_is_a_key_error():
+    snapshot = CoordinatorStep(Scenario()).update(0, _density(0), _positions(0))
+    assert snapshot.cell(3).robot_id == 3
+    with pytest.raises(KeyError, match="robot 7 is not in the coverage snapshot of step 0"):
+        snapshot.cell(7)
+
+
 def test_positions_given_in_any_order_give_the_same_snapshot():
     forward = CoordinatorStep(Scenario()).update(0, _density(0), _positions(0))
     items = list(_positions(0).items())[::-1]
@@ -149,3 +169,22 @@ def test_a_partition_of_another_step_is_refused():
     coordinator.cover(stale, _density(0))
     with pytest.raises(StepOrderError, match="coverage update for step 0; expected step 1"):
         coordinator.cover(stale, _density(0))
+
+
+def test_cell_polygons_are_equal_by_value_and_made_once():
+    made = []
+
+    def make():
+        made.append(1)
+        return [np.zeros((0, 2)), np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])]
+
+    lazy = CellPolygons(make)
+    assert not lazy.made
+    assert made == []
+    assert lazy == CellPolygons.of(make())  # reads lazy: made now, by one call
+    assert lazy.made
+    assert made == [1, 1]
+    assert lazy[1].shape == (3, 2)
+    assert made == [1, 1]
+    assert lazy != CellPolygons.of([np.zeros((0, 2)), np.array([[0.0, 0.0], [1.0, 0.0]])])
+    assert lazy != CellPolygons.of([np.zeros((0, 2))])
