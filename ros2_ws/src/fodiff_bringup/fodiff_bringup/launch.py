@@ -35,7 +35,9 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.task import Future
 
+from fodiff_bringup.foxglove_server import LiveServer
 from fodiff_bringup.graph import build_nodes
+from fodiff_bringup.live_view import LiveViewNode
 from fodiff_bringup.monitor import MonitorNode
 from fodiff_bringup.placement import bind, node_cpus
 from fodiff_bringup.recorder import RecorderNode
@@ -84,8 +86,10 @@ class _Session:
         *,
         intra_process: bool,
         metrics_only: bool,
+        live: LiveServer | None = None,
     ) -> None:
-        """Create the context, the bus (if ``intra_process``), the monitor and the recorder."""
+        """Create the context, the bus (if ``intra_process``), the monitor, the recorder and
+        the live view (if ``live``)."""
         self.context = Context()
         rclpy.init(context=self.context)
         self.executor = make_executor(self.context)
@@ -108,11 +112,18 @@ class _Session:
             if bag
             else None
         )
+        self.live = (
+            self.add(
+                LiveViewNode(live, graph_topics(scenario.robots.count), context=self.context)
+            )
+            if live
+            else None
+        )
 
     @property
     def listeners(self) -> int:
         """Subscribers of field/state this session adds (the field waits for them)."""
-        return 1 + int(self.recorder is not None)
+        return 1 + int(self.recorder is not None) + int(self.live is not None)
 
     def add(self, node: Any) -> Any:
         self.nodes.append(node)
@@ -151,18 +162,21 @@ class _Session:
         return None if self.bus is None else self.bus.failure
 
     def drain_recorder(self, graph: Sequence[LockstepNode]) -> None:
-        """Spin until the recorder holds every lockstep message ``graph`` sent (bounded).
+        """Spin until the recorder and the live view hold every lockstep message ``graph``
+        sent (bounded).
 
-        On the bus the nodes run ahead of the recorder's DDS deliveries. Those are taken in
+        On the bus the nodes run ahead of their DDS deliveries. Those are taken in
         publishing order, so once the last lockstep messages are in, every earlier message
         of any topic is too.
         """
-        if self.recorder is None:
+        taps = [tap for tap in (self.recorder, self.live) if tap is not None]
+        if not taps:
             return
         sent: Counter[str] = sum((node.sent for node in graph), Counter())
-        recorder = self.recorder
         self.spin_until(
-            lambda: all(recorder.recorded(topic) >= count for topic, count in sent.items()),
+            lambda: all(
+                tap.taken[topic] >= count for tap in taps for topic, count in sent.items()
+            ),
             time.monotonic() + MONITOR_GRACE,
         )
 
@@ -191,6 +205,7 @@ def run_in_process(
     on_built: Callable[[list[LockstepNode]], None] | None = None,
     intra_process: bool = True,
     metrics_only: bool = False,
+    live: LiveServer | None = None,
 ) -> Outcome:
     """All nodes, the monitor and the recorder in one process and one executor.
 
@@ -211,10 +226,11 @@ def run_in_process(
         intra_process: Deliver between the nodes of this process on a local bus (else
             over DDS, as between processes; messages from other nodes then reach them too).
         metrics_only: See ``run_processes``.
+        live: See ``run_processes``.
     """
     started = time.monotonic()
     session = _Session(
-        scenario, bag, progress, intra_process=intra_process, metrics_only=metrics_only
+        scenario, bag, progress, intra_process=intra_process, metrics_only=metrics_only, live=live
     )
     try:
         options = {**(node_options or {}), "lockstep.listeners": session.listeners}
@@ -301,6 +317,7 @@ def run_processes(
     order: Sequence[str] | None = None,
     start_delay: float = 0.0,
     metrics_only: bool = False,
+    live: LiveServer | None = None,
 ) -> Outcome:
     """Every node in its own process (through the entry scripts), monitored from here.
 
@@ -322,6 +339,7 @@ def run_processes(
             field's metrics (all the tables and the summary need), and NaN in the robots'
             positions, centroids and spray rates; the bag, if any, still holds every topic.
             Each topic the monitor listens to costs its publisher a delivery a step.
+        live: Serve every topic on this Foxglove server while the graph runs.
 
     Raises:
         KeyboardInterrupt: Ctrl-C, here or in a node (which then exits with code 130); every
@@ -335,7 +353,7 @@ def run_processes(
         parameter_file = Path(scratch) / "scenario.yaml"
         parameter_file.write_text(scenario_yaml(scenario), encoding="utf-8")
         session = _Session(
-            scenario, bag, progress, intra_process=False, metrics_only=metrics_only
+            scenario, bag, progress, intra_process=False, metrics_only=metrics_only, live=live
         )
         commands = node_commands(
             parameter_file,

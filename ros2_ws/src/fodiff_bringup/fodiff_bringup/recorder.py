@@ -1,11 +1,9 @@
 """Record every topic of the graph to an MCAP bag (rosbag2 layout), as raw CDR bytes.
 
-The PyPI environment has no rosbag2, so the recorder subscribes with ``raw=True`` and writes
-the bytes as they came with the rosbags library (MCAP storage). New topics are picked up as
-they appear; each is subscribed with its publisher's durability so transient-local topics
-deliver what was published before the match. Messages are stamped with simulated time (the
-latest /clock), which makes a bag replayable on simulated time and the same for any
-process layout. A bag is never overwritten.
+The recorder is a :class:`~fodiff_bringup.tap.TopicTap`: it writes the bytes as they came
+with the rosbags library (MCAP storage), stamped with simulated time (the latest /clock),
+which makes a bag replayable on simulated time and the same for any process layout. A bag
+is never overwritten.
 """
 
 from __future__ import annotations
@@ -15,22 +13,15 @@ from pathlib import Path
 from typing import Any
 
 from fodiff_ros.graph import Topic
-from fodiff_ros.qos import with_depth
-from fodiff_ros.topics import matching_qos, message_class
-from fodiff_ros.wire import fodiff_typestore
-from rclpy.node import Node
-from rclpy.qos import QoSProfile
-from rclpy.serialization import deserialize_message
 from rosbags.interfaces import Connection
 from rosbags.rosbag2 import StoragePlugin, Writer
-from rosgraph_msgs.msg import Clock
 
-DISCOVERY_PERIOD = 0.25  # wall seconds between looks for new topics
-RECORDER_DEPTH = 1000  # messages a subscription may hold while the recorder is busy
+from fodiff_bringup.tap import TopicTap
+
 SCENARIO_KEY = "fodiff.scenario"  # bag custom data: the run's scenario as a parameter file
 
 
-class RecorderNode(Node):
+class RecorderNode(TopicTap):
     """Writes every message on every topic to a new MCAP bag at ``path``."""
 
     def __init__(
@@ -48,69 +39,26 @@ class RecorderNode(Node):
         super().__init__("fodiff_recorder", **kwargs)
         self.path = Path(path)
         self.scenario_yaml = scenario_yaml
-        self.typestore = fodiff_typestore()
         self.writer: Writer | None = Writer(
             self.path, version=9, storage_plugin=StoragePlugin.MCAP
         )
         self.writer.open()
         self.connections: dict[str, Connection] = {}
-        self.skipped: set[str] = set()
-        self.sim_time_ns = 0
-        self._raw_subscriptions: list[Any] = []
-        for topic in (topics or {}).values():
-            self._record(topic.name, topic.type_name, with_depth(topic.qos, RECORDER_DEPTH))
-        self.discover()
-        self.create_timer(DISCOVERY_PERIOD, self.discover)
+        self.tap(topics or {})
 
-    def discover(self) -> None:
-        """Subscribe to every topic not yet recorded."""
-        if self.writer is None:
-            return
-        for topic, types in self.get_topic_names_and_types():
-            if topic in self.connections or topic in self.skipped:
-                continue
-            type_name = types[0]
-            if type_name not in self.typestore.types:
-                self.skipped.add(topic)
-                self.get_logger().warning(f"not recording {topic}: unknown type {type_name}")
-                continue
-            qos = matching_qos(self, topic, depth=RECORDER_DEPTH)
-            if qos is None:
-                continue  # only subscribers so far: the offered QoS is unknown yet
-            self._record(topic, type_name, qos)
+    @property
+    def active(self) -> bool:
+        return self.writer is not None
 
-    def _record(self, topic: str, type_name: str, qos: QoSProfile) -> None:
+    def open_topic(self, topic: str, type_name: str) -> None:
         assert self.writer is not None
         self.connections[topic] = self.writer.add_connection(
             topic, type_name, typestore=self.typestore
         )
-        on_message = self._on_clock if topic == "/clock" else self._on_message
-        self._raw_subscriptions.append(
-            self.create_subscription(
-                message_class(type_name),
-                topic,
-                lambda data: on_message(topic, data),
-                qos,
-                raw=True,
-            )
-        )
 
-    def _on_clock(self, topic: str, data: bytes) -> None:
-        clock = deserialize_message(data, Clock).clock
-        self.sim_time_ns = max(self.sim_time_ns, clock.sec * 1_000_000_000 + clock.nanosec)
-        self._on_message(topic, data)
-
-    def _on_message(self, topic: str, data: bytes) -> None:
-        if self.writer is None:
-            return  # closed: the run is over
-        self.writer.write(self.connections[topic], self.sim_time_ns, data)
-
-    def recorded(self, topic: str) -> int:
-        """Messages written so far on ``topic`` (a fully qualified name)."""
-        connection = self.connections.get(topic)
-        if connection is None or self.writer is None:
-            return 0
-        return self.writer.counts[connection.id]
+    def take(self, topic: str, time_ns: int, data: bytes) -> None:
+        assert self.writer is not None
+        self.writer.write(self.connections[topic], time_ns, data)
 
     def close(self) -> None:
         """Finish the bag (metadata.yaml); the bag is whole after this."""

@@ -32,6 +32,8 @@ from rclpy.publisher import Publisher
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from fodiff_bringup.bag import records, topic_types
+from fodiff_bringup.foxglove_replay import replay_served
+from fodiff_bringup.foxglove_server import add_serve_options, serve_options
 
 CLOCK = "/clock"
 OTHER_TOPICS = QoSProfile(
@@ -209,6 +211,9 @@ def parser() -> argparse.ArgumentParser:
         default=10.0,
         help="wall seconds to wait for --wait-for subscribers (default 10; exit 1 after)",
     )
+    add_serve_options(
+        result, "the bag instead of publishing it, with playback control, until Ctrl-C"
+    )
     return result
 
 
@@ -221,6 +226,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not (options.bag / "metadata.yaml").is_file():
         print(f"replay: {options.bag} is not a bag folder (no metadata.yaml)", file=sys.stderr)
         return EXIT_USAGE
+
+    serve = serve_options(options)
+    if serve is not None:
+        if options.topics or options.wait_for or options.loop:
+            print("replay: --foxglove serves every topic: no --topics, --wait-for, --loop",
+                  file=sys.stderr)
+            return EXIT_USAGE
+        return replay_served(options.bag, serve, options.rate)
 
     def absolute(names: Sequence[str]) -> list[str]:
         return [name if name.startswith("/") else f"/{name}" for name in names]

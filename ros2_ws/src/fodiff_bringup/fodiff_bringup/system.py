@@ -23,6 +23,7 @@ from fodiff_core.system import FieldSnapshot, check_sources_in_square
 from fodiff_ros.scheduling import scheduling_choice
 from rclpy.executors import ExternalShutdownException
 
+from fodiff_bringup.foxglove_server import LiveServer, ServeError, add_serve_options, serve_options
 from fodiff_bringup.launch import Outcome, run_in_process, run_processes
 from fodiff_bringup.placement import pinning_choice
 
@@ -129,6 +130,7 @@ def parser() -> argparse.ArgumentParser:
         help="lockstep.timeout: wall seconds a node waits for a message before declaring its "
         "sender lost (default 5)",
     )
+    add_serve_options(result, "every topic of the run live, on simulated time")
     return result
 
 
@@ -148,12 +150,30 @@ def main(argv: Sequence[str] | None = None) -> int:
         if target is not None and target.exists():
             print(f"run_system: {target} exists already; not overwriting it", file=sys.stderr)
             return 2
-    if options.headless and (options.bag or options.realtime_factor):
+    if options.headless and (options.bag or options.realtime_factor or options.foxglove):
         print(
-            "run_system: --headless runs without ROS: no --bag, no --realtime-factor",
+            "run_system: --headless runs without ROS: no --bag, no --realtime-factor, "
+            "no --foxglove",
             file=sys.stderr,
         )
         return 2
+    serve = serve_options(options)
+    try:
+        live = None if serve is None else LiveServer(serve)
+    except ServeError as err:
+        print(f"run_system: {err}", file=sys.stderr)
+        return 2
+    if live is not None:
+        print(f"run_system: serving every topic to Foxglove at {live.url}", file=sys.stderr)
+    try:
+        return _run(options, scenario, live)
+    finally:
+        if live is not None:
+            live.stop()
+
+
+def _run(options: argparse.Namespace, scenario: Scenario, live: LiveServer | None) -> int:
+    """Run ``scenario`` as ``options`` ask, serving it on ``live``; return the exit code."""
     if options.bag is not None:
         options.bag.parent.mkdir(parents=True, exist_ok=True)
     progress = ProgressLine(scenario.n_steps)
@@ -175,6 +195,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 ros_arguments=["-p", f"lockstep.timeout:={options.timeout!r}"],
                 field_arguments=["-p", f"realtime_factor:={options.realtime_factor!r}"],
                 metrics_only=True,
+                live=live,
             )
         else:
             outcome = run_in_process(
@@ -183,6 +204,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 node_options=node_options,
                 progress=progress,
                 metrics_only=True,
+                live=live,
             )
     except (KeyboardInterrupt, ExternalShutdownException):  # Ctrl-C: rclpy may raise either
         print("\nrun_system: interrupted; every node stopped, the bag is closed", file=sys.stderr)

@@ -1,0 +1,165 @@
+"""A Foxglove WebSocket server for the graph's topics: ros2msg schemas, CDR bytes, sim time.
+
+The Foxglove app (and any client of the public Foxglove WebSocket protocol) decodes ROS 2
+messages itself from their ``.msg`` definitions, so the server forwards the CDR bytes the
+graph already has, untouched. Each topic is advertised as a channel with the ``ros2msg``
+schema rosbags generates from the same typestore the recorder writes the bags' schemas with,
+every message is logged at its simulated time, and with the ``time`` capability the app's
+clock follows the simulated time (``broadcast_time``). A bag can announce its time range,
+which makes the app show a playback bar (``playbackControl``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from dataclasses import dataclass
+
+import foxglove
+from fodiff_ros.wire import fodiff_typestore
+from foxglove import Channel, Context, Schema
+from foxglove.websocket import Capability, PlaybackState, ServerListener, WebSocketServer
+
+DEFAULT_HOST = "127.0.0.1"  # this machine only: the server has no authentication
+DEFAULT_PORT = 8765  # Foxglove's default for ws://localhost:8765
+MESSAGE_ENCODING = "cdr"
+SCHEMA_ENCODING = "ros2msg"
+# Wall seconds between two time broadcasts. The SDK queues them with the control messages,
+# and a client that falls behind those is disconnected: a time a step (hundreds a second)
+# lost the test's client after a few dozen steps. The app redraws at most 60 times a second.
+TIME_PERIOD = 0.05
+# Messages queued per client before the oldest is dropped (FieldState: 7 KB each).
+BACKLOG = 4096
+
+
+class ServeError(Exception):
+    """The server cannot start (port in use, host unknown or not this machine's)."""
+
+
+def message_definition(type_name: str) -> str:
+    """The ``ros2msg`` definition of ``type_name`` with its nested types, as a bag holds it."""
+    definition, _ = fodiff_typestore().generate_msgdef(type_name, ros_version=2)
+    return definition
+
+
+@dataclass(frozen=True)
+class ServeOptions:
+    """Where the server listens."""
+
+    host: str = DEFAULT_HOST
+    port: int = DEFAULT_PORT  # 0: any free port
+
+
+def add_serve_options(parser: argparse.ArgumentParser, what: str) -> None:
+    """Add ``--foxglove``, ``--foxglove-port`` and ``--foxglove-host`` to ``parser``."""
+    parser.add_argument(
+        "--foxglove",
+        action="store_true",
+        help=f"serve {what} to the Foxglove app over WebSocket (ws://localhost:8765)",
+    )
+    parser.add_argument(
+        "--foxglove-port",
+        type=int,
+        default=DEFAULT_PORT,
+        help=f"port of the Foxglove server (default {DEFAULT_PORT}; 0: any free port)",
+    )
+    parser.add_argument(
+        "--foxglove-host",
+        default=DEFAULT_HOST,
+        help=f"address the Foxglove server binds (default {DEFAULT_HOST}: this machine only; "
+        "0.0.0.0 serves every network, unauthenticated)",
+    )
+
+
+def serve_options(options: argparse.Namespace) -> ServeOptions | None:
+    """The server the command line asks for (None: no ``--foxglove``)."""
+    if not options.foxglove:
+        return None
+    return ServeOptions(options.foxglove_host, options.foxglove_port)
+
+
+class LiveServer:
+    """One Foxglove WebSocket server with a channel per topic, in its own SDK context."""
+
+    def __init__(
+        self,
+        options: ServeOptions,
+        *,
+        playback_range: tuple[int, int] | None = None,
+        listener: ServerListener | None = None,
+    ) -> None:
+        """Start listening.
+
+        Args:
+            options: Host and port.
+            playback_range: First and last simulated time of a bag in ns; announced to the
+                clients, with the playback-control capability (``listener`` handles it).
+            listener: Callbacks for the clients' requests.
+
+        Raises:
+            ServeError: the port is in use, the host unknown or not an address of this machine.
+        """
+        if not 0 <= options.port <= 65535:
+            raise ServeError(f"port {options.port} is out of range (0 to 65535)")
+        self.context = Context()
+        self.channels: dict[str, Channel] = {}
+        try:
+            self.server: WebSocketServer = foxglove.start_server(
+                name="fodiff",
+                host=options.host,
+                port=options.port,
+                capabilities=[Capability.Time],
+                server_listener=listener,
+                context=self.context,
+                playback_time_range=playback_range,
+                message_backlog_size=BACKLOG,
+            )
+        except RuntimeError as err:  # the SDK reports every bind failure as one
+            reason = str(err).removeprefix("FoxgloveError: ")
+            raise ServeError(f"cannot serve on {options.host}:{options.port}: {reason}") from err
+        self.url = f"ws://{options.host}:{self.port}"
+        self.time_ns = -1  # the newest time told or to tell the clients
+        self.told_ns = -1  # the newest time told
+        self.told_at = 0.0  # wall time (monotonic) it was told
+
+    @property
+    def port(self) -> int:
+        """The port the server listens on (the chosen one when asked for port 0)."""
+        return self.server.port
+
+    def advertise(self, topic: str, type_name: str) -> None:
+        """Offer ``topic`` (messages of ROS type ``type_name``) to the clients."""
+        if topic in self.channels:
+            return
+        schema = Schema(
+            name=type_name,
+            encoding=SCHEMA_ENCODING,
+            data=message_definition(type_name).encode("utf-8"),
+        )
+        self.channels[topic] = Channel(
+            topic, schema=schema, message_encoding=MESSAGE_ENCODING, context=self.context
+        )
+
+    def log(self, topic: str, data: bytes, time_ns: int) -> None:
+        """Send one message's CDR bytes to the clients subscribed to ``topic``."""
+        self.channels[topic].log(data, log_time=time_ns)
+
+    def broadcast_time(self, time_ns: int) -> None:
+        """Tell the clients the current (simulated) time, at most once every TIME_PERIOD."""
+        self.time_ns = max(self.time_ns, time_ns)
+        if time.monotonic() - self.told_at >= TIME_PERIOD:
+            self.flush_time()
+
+    def flush_time(self) -> None:
+        """Tell the clients the newest time, if they have not been told it yet."""
+        if self.time_ns > self.told_ns:
+            self.server.broadcast_time(self.time_ns)
+            self.told_ns, self.told_at = self.time_ns, time.monotonic()
+
+    def broadcast_playback_state(self, state: PlaybackState) -> None:
+        """Tell the clients the state of a bag's playback."""
+        self.server.broadcast_playback_state(state)
+
+    def stop(self) -> None:
+        """Close every connection and stop listening."""
+        self.server.stop()

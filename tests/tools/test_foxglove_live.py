@@ -1,0 +1,195 @@
+"""The live Foxglove view: a run's topics over WebSocket, the same messages as its bag."""
+
+from __future__ import annotations
+
+import signal
+import socket
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+import pytest
+from fodiff_bringup.bag import records
+from fodiff_ros.graph import CLOCK_TOPIC, FIELD_STATE_TOPIC, graph_topics
+from fodiff_ros.wire import decode
+from fodiff_testing.processes import run_script, stop
+from foxglove_support import SUBPROTOCOLS, ServingScript, Session, watch
+from mcap.reader import make_reader
+from tools_support import PROCESS_TIMEOUT, Recorded
+
+ROBOTS = 4  # the static scenario's
+FIELD_TYPE = "fodiff_msgs/msg/FieldState"
+SERVED_DURATION = 2.0  # simulated seconds of the live runs: 500 steps
+
+
+def bag_schemas(bag: Path) -> tuple[str, dict[str, tuple[str, str, str, bytes]]]:
+    """The MCAP profile of the bag, and per topic: message encoding, schema name, encoding, data."""
+    (path,) = bag.glob("*.mcap")
+    with path.open("rb") as stream:
+        reader = make_reader(stream)
+        summary = reader.get_summary()
+        assert summary is not None
+        channels = {
+            channel.topic: (
+                channel.message_encoding,
+                summary.schemas[channel.schema_id].name,
+                summary.schemas[channel.schema_id].encoding,
+                summary.schemas[channel.schema_id].data,
+            )
+            for channel in summary.channels.values()
+        }
+        return reader.get_header().profile, channels
+
+
+def bag_fields(bag: Path) -> dict[int, object]:
+    """The bag's FieldState messages by step."""
+    fields = (decode(data, FIELD_TYPE) for _, _, data in records(bag, {FIELD_STATE_TOPIC}))
+    return {message.step: message for message in fields}
+
+
+def assert_same_field_states(session: Session, bag: Path, last_step: int) -> None:
+    """The served FieldStates come in step order up to ``last_step``, each equal to the bag's
+    message of its step (a client that falls behind may miss some: the server drops them)."""
+    expected = bag_fields(bag)
+    served = [
+        (time_ns, decode(data, FIELD_TYPE))
+        for time_ns, data in session.messages[FIELD_STATE_TOPIC]
+    ]
+    steps = [message.step for _, message in served]
+    assert len(steps) >= 100, steps
+    assert steps == sorted(set(steps))
+    assert steps[-1] == last_step
+    for time_ns, message in served:
+        original = expected[message.step]
+        assert message.header.stamp.sec == original.header.stamp.sec
+        assert message.header.stamp.nanosec == original.header.stamp.nanosec
+        assert message.amount == original.amount
+        assert message.l2_norm_nodal == original.l2_norm_nodal
+        np.testing.assert_array_equal(message.concentration, original.concentration)
+        # logged at the simulated time of a /clock at most one step older than the message
+        stamp_ns = message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec
+        assert stamp_ns - 4_000_000 <= time_ns <= stamp_ns
+
+
+def assert_advertises_the_bags_channels(session: Session, bag: Path) -> None:
+    """Every graph topic is a channel with the bag's ros2msg schema, CDR messages (and so
+    are the ROS topics every node has, /rosout and /parameter_events)."""
+    _, schemas = bag_schemas(bag)
+    topics = graph_topics(ROBOTS)
+    assert session.subprotocol in SUBPROTOCOLS
+    assert set(topics) <= set(session.channels)
+    for topic, channel in session.channels.items():
+        encoding, name, schema_encoding, data = schemas[topic]
+        assert (channel["encoding"], channel["schemaName"]) == (encoding, name)
+        assert channel["schemaEncoding"] == schema_encoding == "ros2msg"
+        assert channel["schema"].encode("utf-8") == data
+    for topic in topics.values():
+        assert session.channels[topic.name]["schemaName"] == topic.type_name
+
+
+@pytest.fixture
+def listening_port() -> Iterator[int]:
+    """A port of 127.0.0.1 that a socket of this test listens on (so it is in use)."""
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as held:
+        held.bind(("127.0.0.1", 0))
+        held.listen()
+        yield held.getsockname()[1]
+
+
+@pytest.mark.parametrize("layout", [[], ["--processes"]], ids=["one process", "processes"])
+def test_run_system_serves_every_topic_live_with_the_values_of_its_bag(
+    tmp_path: Path, layout: list[str]
+) -> None:
+    bag = tmp_path / "bag"
+    script = ServingScript(
+        "run_system.py", *layout, "--duration", str(SERVED_DURATION), "--realtime-factor", "1",
+        "--bag", str(bag),
+    )
+    try:
+        session = watch(script.url(PROCESS_TIMEOUT), [FIELD_STATE_TOPIC], PROCESS_TIMEOUT)
+        script.process.wait(timeout=PROCESS_TIMEOUT)
+    finally:
+        stop(script.process, timeout=PROCESS_TIMEOUT)
+    assert script.process.returncode == 0, "".join(script.stderr)
+    assert "time" in session.server_info["capabilities"]
+    assert_advertises_the_bags_channels(session, bag)
+    assert_same_field_states(session, bag, last_step=500)
+    # the app's clock: the simulated time, step by step up to the end of the run
+    assert session.times == sorted(set(session.times))
+    assert all(time_ns % 4_000_000 == 0 for time_ns in session.times)  # dt = 4 ms
+    assert session.times[-1] == int(SERVED_DURATION * 1e9)
+
+
+def test_replay_serves_the_bags_messages_with_its_time_range(recorded: Recorded) -> None:
+    script = ServingScript("replay.py", str(recorded.bag), "--rate", "2")
+    fields = len(bag_fields(recorded.bag))
+    try:
+        session = watch(
+            script.url(PROCESS_TIMEOUT),
+            [FIELD_STATE_TOPIC, CLOCK_TOPIC],
+            PROCESS_TIMEOUT,
+            until=lambda seen: len(seen.messages.get(FIELD_STATE_TOPIC, [])) >= fields,
+        )
+        script.process.send_signal(signal.SIGINT)
+        script.process.wait(timeout=PROCESS_TIMEOUT)
+    finally:
+        stop(script.process, timeout=PROCESS_TIMEOUT)
+    assert script.process.returncode == 130, "".join(script.stderr)
+    stamps = [timestamp for _, timestamp, _ in records(recorded.bag)]
+    info = session.server_info
+    assert "playbackControl" in info["capabilities"]
+    start, end = info["dataStartTime"], info["dataEndTime"]
+    assert start["sec"] * 1_000_000_000 + start["nsec"] == min(stamps)
+    assert end["sec"] * 1_000_000_000 + end["nsec"] == max(stamps)
+    assert_advertises_the_bags_channels(session, recorded.bag)
+    assert_same_field_states(session, recorded.bag, last_step=500)
+    assert len(session.messages[FIELD_STATE_TOPIC]) == 501  # every one, from step 0
+
+
+def test_bags_open_in_foxglove_as_they_are(recorded: Recorded) -> None:
+    profile, schemas = bag_schemas(recorded.bag)
+    assert profile == "ros2"
+    topics = graph_topics(ROBOTS)
+    assert set(topics) <= set(schemas)
+    for encoding, _, schema_encoding, data in schemas.values():
+        assert (encoding, schema_encoding) == ("cdr", "ros2msg")
+        assert data
+    for topic in topics.values():
+        assert schemas[topic.name][1] == topic.type_name
+    # the definition carries the nested types Foxglove needs to decode the message
+    assert b"MSG: std_msgs/Header" in schemas[FIELD_STATE_TOPIC][3]
+
+
+@pytest.mark.parametrize(
+    "command",
+    [["run_system.py", "--duration", "0.1"], ["replay.py"]],
+    ids=["run_system", "replay"],
+)
+def test_a_port_in_use_is_a_one_line_error_before_anything_runs(
+    command: list[str], listening_port: int, recorded: Recorded, tmp_path: Path
+) -> None:
+    bag = tmp_path / "bag"
+    target = ["--bag", str(bag)] if command[0] == "run_system.py" else [str(recorded.bag)]
+    result = run_script(
+        *command, *target, "--foxglove", "--foxglove-port", str(listening_port),
+        timeout=PROCESS_TIMEOUT,
+    )
+    assert result.returncode == 2
+    assert result.stderr.strip().splitlines() == [
+        f"{command[0].removesuffix('.py')}: cannot serve on 127.0.0.1:{listening_port}: "
+        "Failed to bind port: Address already in use (os error 98)"
+    ]
+    assert not bag.exists()
+
+
+@pytest.mark.parametrize("host", ["no.such.host.invalid", "192.0.2.1"])
+def test_a_bad_host_is_a_one_line_error_before_anything_runs(host: str, tmp_path: Path) -> None:
+    bag = tmp_path / "bag"
+    result = run_script(
+        "run_system.py", "--duration", "0.1", "--bag", str(bag), "--foxglove",
+        "--foxglove-host", host, timeout=PROCESS_TIMEOUT,
+    )
+    assert result.returncode == 2
+    (line,) = result.stderr.strip().splitlines()
+    assert line.startswith(f"run_system: cannot serve on {host}:8765: Failed to bind port")
+    assert not bag.exists()
