@@ -97,11 +97,14 @@ def watch(
 
 
 class ServingScript:
-    """An entry script started with ``--foxglove --foxglove-port 0``; tells its server's URL."""
+    """An entry script serving to Foxglove (by default with ``--foxglove --foxglove-port 0``);
+    tells its server's URL."""
 
-    def __init__(self, script: str, *args: str) -> None:
+    def __init__(
+        self, script: str, *args: str, serve: Sequence[str] = ("--foxglove", "--foxglove-port", "0")
+    ) -> None:
         self.process = subprocess.Popen(
-            [sys.executable, str(SCRIPTS / script), *args, "--foxglove", "--foxglove-port", "0"],
+            [sys.executable, str(SCRIPTS / script), *args, *serve],
             stdout=subprocess.PIPE,
             stderr=subprocess.PIPE,
             text=True,

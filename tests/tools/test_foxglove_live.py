@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import signal
 import socket
+import subprocess
+import sys
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -12,7 +14,7 @@ import pytest
 from fodiff_bringup.bag import records
 from fodiff_ros.graph import CLOCK_TOPIC, FIELD_STATE_TOPIC, graph_topics
 from fodiff_ros.wire import decode
-from fodiff_testing.processes import run_script, stop
+from fodiff_testing.processes import SCRIPTS, run_script, stop
 from foxglove_support import SUBPROTOCOLS, ServingScript, Session, watch
 from mcap.reader import make_reader
 from tools_support import PROCESS_TIMEOUT, Recorded
@@ -144,6 +146,41 @@ def test_replay_serves_the_bags_messages_with_its_time_range(recorded: Recorded)
     assert_advertises_the_bags_channels(session, recorded.bag)
     assert_same_field_states(session, recorded.bag, last_step=500)
     assert len(session.messages[FIELD_STATE_TOPIC]) == 501  # every one, from step 0
+
+
+def test_foxglove_bridge_serves_a_graph_started_apart(tmp_path: Path) -> None:
+    bag = tmp_path / "bag"
+    bridge = ServingScript("foxglove_bridge.py", serve=["--port", "0"])
+    run: subprocess.Popen[str] | None = None
+    try:
+        url = bridge.url(PROCESS_TIMEOUT)
+        run = subprocess.Popen(
+            [sys.executable, str(SCRIPTS / "run_system.py"), "--duration", str(SERVED_DURATION),
+             "--realtime-factor", "1", "--bag", str(bag)],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        session = watch(
+            url,
+            [FIELD_STATE_TOPIC],
+            PROCESS_TIMEOUT,
+            until=lambda seen: any(
+                decode(data, FIELD_TYPE).step == 500
+                for _, data in seen.messages.get(FIELD_STATE_TOPIC, [])[-1:]
+            ),
+        )
+        _, stderr = run.communicate(timeout=PROCESS_TIMEOUT)
+        assert run.returncode == 0, stderr
+        bridge.process.send_signal(signal.SIGINT)
+        bridge.process.wait(timeout=PROCESS_TIMEOUT)
+    finally:
+        stop(bridge.process, timeout=PROCESS_TIMEOUT)
+        if run is not None:
+            stop(run, timeout=PROCESS_TIMEOUT)
+    assert bridge.process.returncode == 130, "".join(bridge.stderr)
+    assert_advertises_the_bags_channels(session, bag)
+    assert_same_field_states(session, bag, last_step=500)
 
 
 def test_bags_open_in_foxglove_as_they_are(recorded: Recorded) -> None:
