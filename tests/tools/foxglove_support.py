@@ -38,6 +38,8 @@ class Session:
     channels: dict[str, dict[str, Any]] = field(default_factory=dict)
     messages: dict[str, list[tuple[int, bytes]]] = field(default_factory=dict)  # log time, CDR
     times: list[int] = field(default_factory=list)
+    subscribed: dict[int, str] = field(default_factory=dict)  # subscription id -> topic
+    ended: str = ""  # why the client stopped listening
 
 
 async def _subscribe(
@@ -58,14 +60,15 @@ async def _watch(
 ) -> Session:
     session = Session()
     deadline = time.monotonic() + timeout
-    subscriptions: dict[int, str] = {}
+    subscriptions = session.subscribed
     async with websockets.connect(url, subprotocols=SUBPROTOCOLS) as socket:
         session.subprotocol = socket.subprotocol
         while time.monotonic() < deadline:
             try:
                 frame = await asyncio.wait_for(socket.recv(), max(0.0, deadline - time.monotonic()))
-            except (TimeoutError, asyncio.TimeoutError, websockets.ConnectionClosed):
-                break  # the server stopped (the run is over) or time is up
+            except (TimeoutError, asyncio.TimeoutError, websockets.ConnectionClosed) as err:
+                session.ended = repr(err)  # the server stopped (the run is over) or time is up
+                break
             if isinstance(frame, str):
                 text = json.loads(frame)
                 if text["op"] == "serverInfo":

@@ -12,7 +12,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 from fodiff_bringup.bag import records
-from fodiff_ros.graph import CLOCK_TOPIC, FIELD_STATE_TOPIC, graph_topics
+from fodiff_coordinator.markers import TRAIL_EVERY
+from fodiff_ros.graph import (
+    CLOCK_TOPIC,
+    COVERAGE_MARKERS_TOPIC,
+    FIELD_IMAGE_TOPIC,
+    FIELD_STATE_TOPIC,
+    graph_topics,
+)
 from fodiff_ros.wire import decode
 from fodiff_testing.processes import SCRIPTS, run_script, stop
 from foxglove_support import SUBPROTOCOLS, ServingScript, Session, watch
@@ -53,6 +60,7 @@ def assert_same_field_states(session: Session, bag: Path, last_step: int) -> Non
     """The served FieldStates come in step order up to ``last_step``, each equal to the bag's
     message of its step (a client that falls behind may miss some: the server drops them)."""
     expected = bag_fields(bag)
+    assert FIELD_STATE_TOPIC in session.messages, (session.subscribed, session.ended)
     served = [
         (time_ns, decode(data, FIELD_TYPE))
         for time_ns, data in session.messages[FIELD_STATE_TOPIC]
@@ -195,6 +203,37 @@ def test_bags_open_in_foxglove_as_they_are(recorded: Recorded) -> None:
         assert schemas[topic.name][1] == topic.type_name
     # the definition carries the nested types Foxglove needs to decode the message
     assert b"MSG: std_msgs/Header" in schemas[FIELD_STATE_TOPIC][3]
+
+
+def test_markers_and_image_carry_what_foxglove_panels_need(recorded: Recorded) -> None:
+    """Frame ``map`` everywhere; a trajectory per robot: its positions every TRAIL_EVERY steps
+    up to the markers' step, as the robot announced them (ActuatorState)."""
+    positions = {
+        (message.robot_id, message.step): (message.position.x, message.position.y)
+        for topic, _, data in records(recorded.bag)
+        if topic.endswith("/state") and topic.startswith("/actuator_")
+        for message in [decode(data, "fodiff_msgs/msg/ActuatorState")]
+    }
+    arrays = [
+        decode(data, "visualization_msgs/msg/MarkerArray")
+        for _, _, data in records(recorded.bag, {COVERAGE_MARKERS_TOPIC})
+    ]
+    images = [
+        decode(data, "sensor_msgs/msg/Image")
+        for _, _, data in records(recorded.bag, {FIELD_IMAGE_TOPIC})
+    ]
+    assert len(arrays) == 11  # every 0.2 s of the 2 s run
+    assert {image.header.frame_id for image in images} == {"map"}
+    assert (images[0].encoding, images[0].width, images[0].height) == ("32FC1", 29, 29)
+    last = arrays[-1]
+    assert {marker.header.frame_id for marker in last.markers} == {"map"}
+    step = 500
+    trajectories = {m.id: m for m in last.markers if m.ns == "trajectories"}
+    assert sorted(trajectories) == list(range(ROBOTS))
+    for robot_id, trajectory in trajectories.items():
+        assert trajectory.type == 4  # LINE_STRIP
+        points = [(point.x, point.y) for point in trajectory.points]
+        assert points == [positions[robot_id, k] for k in range(0, step + 1, TRAIL_EVERY)]
 
 
 @pytest.mark.parametrize(

@@ -25,7 +25,7 @@ from fodiff_bringup.foxglove_server import (
     ServeError,
     ServeOptions,
 )
-from fodiff_bringup.live_view import LiveViewNode
+from fodiff_bringup.live_view import LiveViewNode, served_topics
 
 EXIT_USAGE = 2
 EXIT_INTERRUPTED = 130
@@ -66,7 +66,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"foxglove_bridge: --robots {options.robots} must be >= 0", file=sys.stderr)
         return EXIT_USAGE
     try:
-        server = LiveServer(ServeOptions(options.host, options.port))
+        server = LiveServer(
+            ServeOptions(options.host, options.port), served_topics(options.robots)
+        )
     except ServeError as err:
         print(f"foxglove_bridge: {err}", file=sys.stderr)
         return EXIT_USAGE

@@ -113,10 +113,13 @@ def serve_bag(
     """
     start_ns, end_ns = time_range(path)
     control = PlaybackControl(start_ns, end_ns, speed)
-    server = LiveServer(options, playback_range=(start_ns, end_ns), listener=control)
+    server = LiveServer(
+        options,
+        topic_types(path).items(),
+        playback_range=(start_ns, end_ns),
+        listener=control,
+    )
     try:
-        for topic, type_name in topic_types(path).items():
-            server.advertise(topic, type_name)
         announce(server)
         while True:
             _wait_for_play(control)

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import time
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 import foxglove
@@ -84,6 +85,7 @@ class LiveServer:
     def __init__(
         self,
         options: ServeOptions,
+        topics: Iterable[tuple[str, str]] = (),
         *,
         playback_range: tuple[int, int] | None = None,
         listener: ServerListener | None = None,
@@ -92,6 +94,10 @@ class LiveServer:
 
         Args:
             options: Host and port.
+            topics: (topic, ROS type) of the channels to advertise at once. A client that
+                subscribes to a channel advertised while it connects sometimes gets nothing
+                on it (foxglove-sdk 0.30.3, about one run in three): advertise all that is
+                known before telling anyone the address.
             playback_range: First and last simulated time of a bag in ns; announced to the
                 clients, with the playback-control capability (``listener`` handles it).
             listener: Callbacks for the clients' requests.
@@ -121,6 +127,8 @@ class LiveServer:
         self.time_ns = -1  # the newest time told or to tell the clients
         self.told_ns = -1  # the newest time told
         self.told_at = 0.0  # wall time (monotonic) it was told
+        for topic, type_name in topics:
+            self.advertise(topic, type_name)
 
     @property
     def port(self) -> int:

@@ -8,13 +8,19 @@ but ``/clock``, whose time it broadcasts.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from typing import Any
 
-from fodiff_ros.graph import Topic
+from fodiff_ros.graph import Topic, graph_topics
 
 from fodiff_bringup.foxglove_server import LiveServer
 from fodiff_bringup.tap import TopicTap
+
+
+def served_topics(robot_count: int) -> Iterator[tuple[str, str]]:
+    """(topic, ROS type) of every topic the graph of ``robot_count`` robots publishes."""
+    for topic in graph_topics(robot_count).values():
+        yield topic.name, topic.type_name
 
 
 class LiveViewNode(TopicTap):

@@ -25,6 +25,7 @@ from rclpy.executors import ExternalShutdownException
 
 from fodiff_bringup.foxglove_server import LiveServer, ServeError, add_serve_options, serve_options
 from fodiff_bringup.launch import Outcome, run_in_process, run_processes
+from fodiff_bringup.live_view import served_topics
 from fodiff_bringup.placement import pinning_choice
 
 
@@ -159,7 +160,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     serve = serve_options(options)
     try:
-        live = None if serve is None else LiveServer(serve)
+        live = None if serve is None else LiveServer(serve, served_topics(scenario.robots.count))
     except ServeError as err:
         print(f"run_system: {err}", file=sys.stderr)
         return 2

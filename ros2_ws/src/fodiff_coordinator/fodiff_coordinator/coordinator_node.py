@@ -35,7 +35,7 @@ from fodiff_ros.qos import LATEST, LOCKSTEP
 from fodiff_ros.runner import main_for
 from visualization_msgs.msg import MarkerArray
 
-from fodiff_coordinator.markers import coverage_markers
+from fodiff_coordinator.markers import Trails, coverage_markers
 
 # The coordinator's own parameters, besides the scenario's.
 OPTIONS = (TIMEOUT_SPEC, STARTUP_TIMEOUT_SPEC)
@@ -58,6 +58,7 @@ class CoordinatorNode(LockstepNode):
         self.fields: dict[int, FieldSnapshot] = {}
         self.positions: dict[int, dict[int, ActuatorSnapshot]] = {}
         self.partition: Partition | None = None  # of the current step, once its states are in
+        self.trails = Trails()  # the robots' trajectories, for the markers
 
         self.coverage_publisher = self.create_publisher(CoverageState, "coverage/state", LOCKSTEP)
         self.marker_publisher = self.create_publisher(MarkerArray, "coverage/markers", LATEST)
@@ -119,13 +120,14 @@ class CoordinatorNode(LockstepNode):
     ) -> None:
         step = partition.step
         snapshot = self.core.cover(partition, field.sensors)
+        self.trails.add(step, live_positions)
         self.send(
             self.coverage_publisher, snapshot, partial(coverage_state_msg, snapshot, self.dt_ns)
         )
         if snapshot.refreshed or step % self.scenario.cvt_steps == 0:
             self.publish_watched(
                 self.marker_publisher,
-                partial(coverage_markers, snapshot, live_positions, self.dt_ns),
+                partial(coverage_markers, snapshot, live_positions, self.dt_ns, self.trails),
             )
         del self.fields[step]
         self.positions.pop(step, None)
