@@ -56,9 +56,15 @@ def bag_fields(bag: Path) -> dict[int, object]:
     return {message.step: message for message in fields}
 
 
-def assert_same_field_states(session: Session, bag: Path, last_step: int) -> None:
+def assert_same_field_states(
+    session: Session, bag: Path, last_step: int, *, on_clock: bool = True
+) -> None:
     """The served FieldStates come in step order up to ``last_step``, each equal to the bag's
-    message of its step (a client that falls behind may miss some: the server drops them)."""
+    message of its step (a client that falls behind may miss some: the server drops them).
+
+    With ``on_clock`` each was logged at the latest /clock, at most one step older than it
+    (a tap that joins late gets the transient-local history before any /clock).
+    """
     expected = bag_fields(bag)
     assert FIELD_STATE_TOPIC in session.messages, (session.subscribed, session.ended)
     served = [
@@ -76,9 +82,10 @@ def assert_same_field_states(session: Session, bag: Path, last_step: int) -> Non
         assert message.amount == original.amount
         assert message.l2_norm_nodal == original.l2_norm_nodal
         np.testing.assert_array_equal(message.concentration, original.concentration)
-        # logged at the simulated time of a /clock at most one step older than the message
         stamp_ns = message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec
-        assert stamp_ns - 4_000_000 <= time_ns <= stamp_ns
+        assert time_ns <= stamp_ns
+        if on_clock:
+            assert stamp_ns - 4_000_000 <= time_ns
 
 
 def assert_advertises_the_bags_channels(session: Session, bag: Path) -> None:
@@ -188,7 +195,7 @@ def test_foxglove_bridge_serves_a_graph_started_apart(tmp_path: Path) -> None:
             stop(run, timeout=PROCESS_TIMEOUT)
     assert bridge.process.returncode == 130, "".join(bridge.stderr)
     assert_advertises_the_bags_channels(session, bag)
-    assert_same_field_states(session, bag, last_step=500)
+    assert_same_field_states(session, bag, last_step=500, on_clock=False)
 
 
 def test_bags_open_in_foxglove_as_they_are(recorded: Recorded) -> None:

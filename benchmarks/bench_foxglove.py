@@ -1,0 +1,130 @@
+"""What the live Foxglove view costs the lockstep: the one-process run with and without it.
+
+The 6 s static scenario runs in one process as ``run_system.py`` runs it (monitor on
+field/state only), once plain and once with ``--foxglove``: the live view in the monitor's
+process and a WebSocket client in a process of its own (as the Foxglove app would be),
+subscribed to every channel, reading every frame. With the live view every topic has a DDS
+subscriber, so the nodes build and publish every message, as with ``--bag``. The two run
+interleaved (the machine is shared and noisy: compare the ratio, not the absolute numbers);
+the stepping time runs from FieldState(0) to FieldState(n) at the monitor. Target: within 10%.
+
+Run from the repository root, inside the environment (``source scripts/env.sh``):
+    python benchmarks/bench_foxglove.py [--repeat N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import itertools
+import json
+import multiprocessing
+import os
+import statistics
+from multiprocessing.connection import Connection
+
+import websockets
+from bench_system import StepClock
+from fodiff_bringup.foxglove_server import LiveServer, ServeOptions
+from fodiff_bringup.launch import run_in_process
+from fodiff_bringup.live_view import served_topics
+from fodiff_core.scenario import Scenario, preset
+
+TARGET = 1.10  # with / without
+CLIENT_TIMEOUT = 60.0  # wall seconds the client may wait for the server to go
+
+
+async def _read_all(url: str, channels: int, report: Connection) -> None:
+    frames = 0
+    async with websockets.connect(url, subprotocols=["foxglove.sdk.v1"]) as socket:
+        advertised: dict[int, str] = {}
+        while len(advertised) < channels:
+            text = json.loads(await socket.recv())
+            if text["op"] == "advertise":
+                advertised.update({channel["id"]: channel["topic"] for channel in text["channels"]})
+        subscriptions = [{"id": i, "channelId": channel} for i, channel in enumerate(advertised)]
+        await socket.send(json.dumps({"op": "subscribe", "subscriptions": subscriptions}))
+        report.send("subscribed")
+        try:
+            while True:
+                frame = await asyncio.wait_for(socket.recv(), CLIENT_TIMEOUT)
+                frames += isinstance(frame, bytes) and frame[0] == 1
+        except websockets.ConnectionClosed:
+            pass  # the server stopped: the run is over
+    report.send(frames)
+
+
+def client(url: str, channels: int, report: Connection) -> None:
+    """A Foxglove client: subscribe to every channel, count the message frames until closed."""
+    asyncio.run(_read_all(url, channels, report))
+
+
+def plain(scenario: Scenario) -> tuple[float, int]:
+    """Stepping seconds of the run without the live view (and no frames served)."""
+    clock = StepClock(scenario.n_steps)
+    outcome = run_in_process(scenario, progress=clock, metrics_only=True, wall_timeout=300.0)
+    if not outcome.complete:
+        raise RuntimeError(f"the run failed: {outcome.failures}")
+    return clock.stepping(), 0
+
+
+def served(scenario: Scenario) -> tuple[float, int]:
+    """Stepping seconds of the run served live to a client, and the frames it received."""
+    topics = list(served_topics(scenario.robots.count))
+    server = LiveServer(ServeOptions(port=0), topics)
+    spawn = multiprocessing.get_context("spawn")  # no fork of a process with DDS threads
+    ours, theirs = spawn.Pipe()
+    reader = spawn.Process(target=client, args=(server.url, len(topics), theirs))
+    reader.start()
+    try:
+        if not ours.poll(CLIENT_TIMEOUT) or ours.recv() != "subscribed":
+            raise RuntimeError("the client did not subscribe")
+        clock = StepClock(scenario.n_steps)
+        outcome = run_in_process(
+            scenario, progress=clock, metrics_only=True, wall_timeout=300.0, live=server
+        )
+        if not outcome.complete:
+            raise RuntimeError(f"the run failed: {outcome.failures}")
+    finally:
+        server.stop()
+    frames = ours.recv() if ours.poll(CLIENT_TIMEOUT) else -1
+    reader.join(CLIENT_TIMEOUT)
+    if reader.is_alive():
+        reader.kill()  # ours, by its handle
+    return clock.stepping(), frames
+
+
+def main() -> None:
+    """Run both ``--repeat`` times, interleaved; print the medians and the ratio."""
+    options = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    options.add_argument("--repeat", type=int, default=5, help="runs of each (default 5)")
+    arguments = options.parse_args()
+    os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    scenario = preset("static")
+    runs: dict[str, list[tuple[float, int]]] = {"one process": [], "one process, --foxglove": []}
+    # Domains 1 to 9 (the tests take 10 to 232), a new one for every run, as bench_system.py.
+    runs_started = itertools.count(os.getpid())
+    for _ in range(arguments.repeat):
+        for name, layout in zip(runs, (plain, served), strict=True):
+            os.environ["ROS_DOMAIN_ID"] = str(1 + next(runs_started) % 9)
+            runs[name].append(layout(scenario))
+    print(
+        f"static: {scenario.n_steps} steps, {scenario.run.duration} s simulated, median of "
+        f"{arguments.repeat} interleaved runs"
+    )
+    print(f"{'layout':>24}  {'stepping s':>10}  {'x real time':>11}  {'frames served':>13}")
+    medians = {}
+    for name, results in runs.items():
+        medians[name] = statistics.median(seconds for seconds, _ in results)
+        frames = min(count for _, count in results)
+        print(
+            f"{name:>24}  {medians[name]:10.2f}  {scenario.run.duration / medians[name]:11.2f}  "
+            f"{frames:13d}"
+        )
+    ratio = medians["one process, --foxglove"] / medians["one process"]
+    verdict = "met" if ratio <= TARGET else "missed"
+    print(f"with / without: {ratio:.2f} (target {TARGET:.2f}: {verdict})")
+
+
+if __name__ == "__main__":
+    main()
