@@ -127,7 +127,7 @@ def serve_bag(
                 begin = control.start_ns if control.seek_ns is None else control.seek_ns
                 control.seek_ns, control.ended = None, False
                 control.position_ns = begin
-            if _play(server, control, records(path), begin):
+            if play_from(server, control, records(path), begin):
                 server.flush_time()
                 with control.lock:
                     control.ended, control.playing = True, False
@@ -146,7 +146,7 @@ def _wait_for_play(control: PlaybackControl) -> None:
         time.sleep(IDLE_WAIT)
 
 
-def _play(
+def play_from(
     server: LiveServer,
     control: PlaybackControl,
     messages: Iterable[tuple[str, int, bytes]],
