@@ -4,9 +4,11 @@ The 6 s static scenario runs in one process as ``run_system.py`` runs it (monito
 field/state only), once plain and once with ``--foxglove``: the live view in the monitor's
 process and a WebSocket client in a process of its own (as the Foxglove app would be),
 subscribed to every channel, reading every frame. With the live view every topic has a DDS
-subscriber, so the nodes build and publish every message, as with ``--bag``. The two run
-interleaved (the machine is shared and noisy: compare the ratio, not the absolute numbers);
-the stepping time runs from FieldState(0) to FieldState(n) at the monitor. Target: within 10%.
+subscriber, so the nodes build and publish every message, as with ``--bag``: two more rows
+show that share of the cost, the run with ``--bag`` instead, and with ``--foxglove`` but no
+client connected. The layouts run interleaved (the machine is shared and noisy: compare the
+ratios, not the absolute numbers); the stepping time runs from FieldState(0) to
+FieldState(n) at the monitor. Target: with a client within 10% of the plain run.
 
 Run from the repository root, inside the environment (``source scripts/env.sh``):
     python benchmarks/bench_foxglove.py [--repeat N]
@@ -21,7 +23,11 @@ import json
 import multiprocessing
 import os
 import statistics
+import tempfile
+import time
 from multiprocessing.connection import Connection
+from pathlib import Path
+from typing import Any
 
 import websockets
 from bench_system import StepClock
@@ -51,7 +57,7 @@ async def _read_all(url: str, channels: int, report: Connection) -> None:
                 frames += isinstance(frame, bytes) and frame[0] == 1
         except websockets.ConnectionClosed:
             pass  # the server stopped: the run is over
-    report.send(frames)
+    report.send((frames, time.process_time()))
 
 
 def client(url: str, channels: int, report: Connection) -> None:
@@ -59,13 +65,35 @@ def client(url: str, channels: int, report: Connection) -> None:
     asyncio.run(_read_all(url, channels, report))
 
 
-def plain(scenario: Scenario) -> tuple[float, int]:
-    """Stepping seconds of the run without the live view (and no frames served)."""
+def stepping(scenario: Scenario, **options: Any) -> float:
+    """Stepping seconds of the one-process run with ``options`` (of ``run_in_process``)."""
     clock = StepClock(scenario.n_steps)
-    outcome = run_in_process(scenario, progress=clock, metrics_only=True, wall_timeout=300.0)
+    outcome = run_in_process(
+        scenario, progress=clock, metrics_only=True, wall_timeout=300.0, **options
+    )
     if not outcome.complete:
         raise RuntimeError(f"the run failed: {outcome.failures}")
-    return clock.stepping(), 0
+    return clock.stepping()
+
+
+def plain(scenario: Scenario) -> tuple[float, int]:
+    """Stepping seconds of the run without the live view (and no frames served)."""
+    return stepping(scenario), 0
+
+
+def recorded(scenario: Scenario) -> tuple[float, int]:
+    """Stepping seconds of the run recorded to a bag instead."""
+    with tempfile.TemporaryDirectory(prefix="fodiff-bench-") as scratch:
+        return stepping(scenario, bag=Path(scratch) / "bag"), 0
+
+
+def unwatched(scenario: Scenario) -> tuple[float, int]:
+    """Stepping seconds of the run served live, no client connected."""
+    server = LiveServer(ServeOptions(port=0), served_topics(scenario.robots.count))
+    try:
+        return stepping(scenario, live=server), 0
+    finally:
+        server.stop()
 
 
 def served(scenario: Scenario) -> tuple[float, int]:
@@ -79,19 +107,15 @@ def served(scenario: Scenario) -> tuple[float, int]:
     try:
         if not ours.poll(CLIENT_TIMEOUT) or ours.recv() != "subscribed":
             raise RuntimeError("the client did not subscribe")
-        clock = StepClock(scenario.n_steps)
-        outcome = run_in_process(
-            scenario, progress=clock, metrics_only=True, wall_timeout=300.0, live=server
-        )
-        if not outcome.complete:
-            raise RuntimeError(f"the run failed: {outcome.failures}")
+        seconds = stepping(scenario, live=server)
     finally:
         server.stop()
-    frames = ours.recv() if ours.poll(CLIENT_TIMEOUT) else -1
+    frames, client_cpu = ours.recv() if ours.poll(CLIENT_TIMEOUT) else (-1, 0.0)
+    print(f"bench_foxglove: the client took {client_cpu:.2f} s of CPU for {frames} frames")
     reader.join(CLIENT_TIMEOUT)
     if reader.is_alive():
         reader.kill()  # ours, by its handle
-    return clock.stepping(), frames
+    return seconds, frames
 
 
 def main() -> None:
@@ -101,27 +125,32 @@ def main() -> None:
     arguments = options.parse_args()
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     scenario = preset("static")
-    runs: dict[str, list[tuple[float, int]]] = {"one process": [], "one process, --foxglove": []}
+    layouts = {
+        "one process": plain,
+        "--foxglove, a client": served,
+        "--bag instead": recorded,
+        "--foxglove, no client": unwatched,
+    }
+    runs: dict[str, list[tuple[float, int]]] = {name: [] for name in layouts}
     # Domains 1 to 9 (the tests take 10 to 232), a new one for every run, as bench_system.py.
     runs_started = itertools.count(os.getpid())
     for _ in range(arguments.repeat):
-        for name, layout in zip(runs, (plain, served), strict=True):
+        for name, layout in layouts.items():
             os.environ["ROS_DOMAIN_ID"] = str(1 + next(runs_started) % 9)
             runs[name].append(layout(scenario))
     print(
         f"static: {scenario.n_steps} steps, {scenario.run.duration} s simulated, median of "
         f"{arguments.repeat} interleaved runs"
     )
-    print(f"{'layout':>24}  {'stepping s':>10}  {'x real time':>11}  {'frames served':>13}")
-    medians = {}
+    print(f"{'layout':>22}  {'stepping s':>10}  {'x real time':>11}  {'/ plain':>7}  {'frames':>6}")
+    medians = {name: statistics.median(seconds for seconds, _ in runs[name]) for name in runs}
     for name, results in runs.items():
-        medians[name] = statistics.median(seconds for seconds, _ in results)
-        frames = min(count for _, count in results)
+        frames = min(count for _, count in results)  # of the client, the fewest of the runs
         print(
-            f"{name:>24}  {medians[name]:10.2f}  {scenario.run.duration / medians[name]:11.2f}  "
-            f"{frames:13d}"
+            f"{name:>22}  {medians[name]:10.2f}  {scenario.run.duration / medians[name]:11.2f}  "
+            f"{medians[name] / medians['one process']:7.2f}  {frames:6d}"
         )
-    ratio = medians["one process, --foxglove"] / medians["one process"]
+    ratio = medians["--foxglove, a client"] / medians["one process"]
     verdict = "met" if ratio <= TARGET else "missed"
     print(f"with / without: {ratio:.2f} (target {TARGET:.2f}: {verdict})")
 

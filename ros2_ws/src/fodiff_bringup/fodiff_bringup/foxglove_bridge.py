@@ -19,11 +19,10 @@ from rclpy.context import Context
 from rclpy.executors import ExternalShutdownException
 
 from fodiff_bringup.foxglove_server import (
-    DEFAULT_HOST,
-    DEFAULT_PORT,
     LiveServer,
     ServeError,
     ServeOptions,
+    add_address_options,
 )
 from fodiff_bringup.live_view import LiveViewNode, served_topics
 
@@ -45,17 +44,7 @@ def parser() -> argparse.ArgumentParser:
         help="robots of the graph, whose topics are offered before they appear (default 4; "
         "topics of more robots are served as they appear)",
     )
-    result.add_argument(
-        "--port",
-        type=int,
-        default=DEFAULT_PORT,
-        help=f"port of the Foxglove server (default {DEFAULT_PORT}; 0: any free port)",
-    )
-    result.add_argument(
-        "--host",
-        default=DEFAULT_HOST,
-        help=f"address the server binds (default {DEFAULT_HOST}: this machine only)",
-    )
+    add_address_options(result, "--")
     return result
 
 

@@ -51,6 +51,22 @@ class ServeOptions:
     port: int = DEFAULT_PORT  # 0: any free port
 
 
+def add_address_options(parser: argparse.ArgumentParser, prefix: str) -> None:
+    """Add ``{prefix}port`` and ``{prefix}host``, the server's address, to ``parser``."""
+    parser.add_argument(
+        f"{prefix}port",
+        type=int,
+        default=DEFAULT_PORT,
+        help=f"port of the Foxglove server (default {DEFAULT_PORT}; 0: any free port)",
+    )
+    parser.add_argument(
+        f"{prefix}host",
+        default=DEFAULT_HOST,
+        help=f"address the Foxglove server binds (default {DEFAULT_HOST}: this machine only; "
+        "0.0.0.0 serves every network, unauthenticated)",
+    )
+
+
 def add_serve_options(parser: argparse.ArgumentParser, what: str) -> None:
     """Add ``--foxglove``, ``--foxglove-port`` and ``--foxglove-host`` to ``parser``."""
     parser.add_argument(
@@ -58,18 +74,7 @@ def add_serve_options(parser: argparse.ArgumentParser, what: str) -> None:
         action="store_true",
         help=f"serve {what} to the Foxglove app over WebSocket (ws://localhost:8765)",
     )
-    parser.add_argument(
-        "--foxglove-port",
-        type=int,
-        default=DEFAULT_PORT,
-        help=f"port of the Foxglove server (default {DEFAULT_PORT}; 0: any free port)",
-    )
-    parser.add_argument(
-        "--foxglove-host",
-        default=DEFAULT_HOST,
-        help=f"address the Foxglove server binds (default {DEFAULT_HOST}: this machine only; "
-        "0.0.0.0 serves every network, unauthenticated)",
-    )
+    add_address_options(parser, "--foxglove-")
 
 
 def serve_options(options: argparse.Namespace) -> ServeOptions | None:
