@@ -50,7 +50,7 @@ def coverage_markers(
     snapshot: CoverageSnapshot,
     positions: Mapping[int, tuple[float, float]],
     dt_ns: int,
-    trails: Trails | None = None,
+    trails: Trails,
 ) -> MarkerArray:
     """Markers of every cell of ``snapshot``, whose robots stood at ``positions``, and of
     the robots' ``trails`` up to there."""
@@ -69,14 +69,12 @@ def coverage_markers(
         robot.pose.position.x, robot.pose.position.y = positions[cell.robot_id]
         robot.scale.x = robot.scale.y = robot.scale.z = 0.04
         robot.color = _BLUE
-        markers += [outline, centroid, robot]
-        if trails is not None:
-            trajectory = _marker(snapshot, dt_ns, "trajectories", cell.robot_id, Marker.LINE_STRIP)
-            trail = list(trails.points.get(cell.robot_id, ()))
-            if not trail or trail[-1] != positions[cell.robot_id]:
-                trail.append(positions[cell.robot_id])  # up to where the robot is now
-            trajectory.points = [Point(x=x, y=y) for x, y in trail]
-            trajectory.scale.x = 0.003
-            trajectory.color = _BLUE
-            markers.append(trajectory)
+        trajectory = _marker(snapshot, dt_ns, "trajectories", cell.robot_id, Marker.LINE_STRIP)
+        trail = list(trails.points.get(cell.robot_id, ()))
+        if not trail or trail[-1] != positions[cell.robot_id]:
+            trail.append(positions[cell.robot_id])  # up to where the robot is now
+        trajectory.points = [Point(x=x, y=y) for x, y in trail]
+        trajectory.scale.x = 0.003
+        trajectory.color = _BLUE
+        markers += [outline, centroid, robot, trajectory]
     return MarkerArray(markers=markers)
