@@ -243,36 +243,56 @@ def test_markers_and_image_carry_what_foxglove_panels_need(recorded: Recorded) -
         assert points == [positions[robot_id, k] for k in range(0, step + 1, TRAIL_EVERY)]
 
 
-@pytest.mark.parametrize(
-    "command",
-    [["run_system.py", "--duration", "0.1"], ["replay.py"]],
-    ids=["run_system", "replay"],
-)
+def serving_command(script: str, bag: Path, recorded: Recorded) -> list[str]:
+    """A command line of ``script`` that would serve to Foxglove (its address left to add)."""
+    if script == "run_system.py":
+        return [script, "--duration", "0.1", "--bag", str(bag), "--foxglove"]
+    if script == "replay.py":
+        return [script, str(recorded.bag), "--foxglove"]
+    return [script]
+
+
+def address_option(script: str, name: str) -> str:
+    """The option that sets the server's ``name`` (port, host) in ``script``."""
+    return f"--{name}" if script == "foxglove_bridge.py" else f"--foxglove-{name}"
+
+
+SERVING_SCRIPTS = ["run_system.py", "replay.py", "foxglove_bridge.py"]
+
+
+@pytest.mark.parametrize("script", SERVING_SCRIPTS)
 def test_a_port_in_use_is_a_one_line_error_before_anything_runs(
-    command: list[str], listening_port: int, recorded: Recorded, tmp_path: Path
+    script: str, listening_port: int, recorded: Recorded, tmp_path: Path
 ) -> None:
     bag = tmp_path / "bag"
-    target = ["--bag", str(bag)] if command[0] == "run_system.py" else [str(recorded.bag)]
     result = run_script(
-        *command, *target, "--foxglove", "--foxglove-port", str(listening_port),
+        *serving_command(script, bag, recorded),
+        address_option(script, "port"),
+        str(listening_port),
         timeout=PROCESS_TIMEOUT,
     )
     assert result.returncode == 2
     assert result.stderr.strip().splitlines() == [
-        f"{command[0].removesuffix('.py')}: cannot serve on 127.0.0.1:{listening_port}: "
+        f"{script.removesuffix('.py')}: cannot serve on 127.0.0.1:{listening_port}: "
         "Failed to bind port: Address already in use (os error 98)"
     ]
     assert not bag.exists()
 
 
+@pytest.mark.parametrize("script", SERVING_SCRIPTS)
 @pytest.mark.parametrize("host", ["no.such.host.invalid", "192.0.2.1"])
-def test_a_bad_host_is_a_one_line_error_before_anything_runs(host: str, tmp_path: Path) -> None:
+def test_a_bad_host_is_a_one_line_error_before_anything_runs(
+    script: str, host: str, recorded: Recorded, tmp_path: Path
+) -> None:
     bag = tmp_path / "bag"
     result = run_script(
-        "run_system.py", "--duration", "0.1", "--bag", str(bag), "--foxglove",
-        "--foxglove-host", host, timeout=PROCESS_TIMEOUT,
+        *serving_command(script, bag, recorded),
+        address_option(script, "host"),
+        host,
+        timeout=PROCESS_TIMEOUT,
     )
     assert result.returncode == 2
     (line,) = result.stderr.strip().splitlines()
-    assert line.startswith(f"run_system: cannot serve on {host}:8765: Failed to bind port")
+    assert line.startswith(f"{script.removesuffix('.py')}: cannot serve on {host}:8765: ")
+    assert "Failed to bind port" in line
     assert not bag.exists()
