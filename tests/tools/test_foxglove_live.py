@@ -63,7 +63,8 @@ def assert_same_field_states(
     message of its step (a client that falls behind may miss some: the server drops them).
 
     With ``on_clock`` each was logged at the latest /clock, at most one step older than it
-    (a tap that joins late gets the transient-local history before any /clock).
+    (a tap that joins a running graph gets the transient-local history as a burst, logged
+    at the /clock of its arrival).
     """
     expected = bag_fields(bag)
     assert FIELD_STATE_TOPIC in session.messages, (session.subscribed, session.ended)
@@ -82,10 +83,9 @@ def assert_same_field_states(
         assert message.amount == original.amount
         assert message.l2_norm_nodal == original.l2_norm_nodal
         np.testing.assert_array_equal(message.concentration, original.concentration)
-        stamp_ns = message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec
-        assert time_ns <= stamp_ns
         if on_clock:
-            assert stamp_ns - 4_000_000 <= time_ns
+            stamp_ns = message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec
+            assert stamp_ns - 4_000_000 <= time_ns <= stamp_ns
 
 
 def assert_advertises_the_bags_channels(session: Session, bag: Path) -> None:
