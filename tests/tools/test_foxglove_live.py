@@ -260,23 +260,31 @@ def address_option(script: str, name: str) -> str:
 SERVING_SCRIPTS = ["run_system.py", "replay.py", "foxglove_bridge.py"]
 
 
+def refusal(script: str, option: str, value: str, recorded: Recorded, tmp_path: Path) -> str:
+    """The one line ``script`` prints when it cannot serve with ``option value``; checks
+    that it exits with code 2 and makes nothing (no bag)."""
+    bag = tmp_path / "bag"
+    result = run_script(
+        *serving_command(script, bag, recorded),
+        address_option(script, option),
+        value,
+        timeout=PROCESS_TIMEOUT,
+    )
+    assert result.returncode == 2
+    assert not bag.exists()
+    (line,) = result.stderr.strip().splitlines()
+    return line
+
+
 @pytest.mark.parametrize("script", SERVING_SCRIPTS)
 def test_a_port_in_use_is_a_one_line_error_before_anything_runs(
     script: str, listening_port: int, recorded: Recorded, tmp_path: Path
 ) -> None:
-    bag = tmp_path / "bag"
-    result = run_script(
-        *serving_command(script, bag, recorded),
-        address_option(script, "port"),
-        str(listening_port),
-        timeout=PROCESS_TIMEOUT,
-    )
-    assert result.returncode == 2
-    assert result.stderr.strip().splitlines() == [
+    line = refusal(script, "port", str(listening_port), recorded, tmp_path)
+    assert line == (
         f"{script.removesuffix('.py')}: cannot serve on 127.0.0.1:{listening_port}: "
         "Failed to bind port: Address already in use (os error 98)"
-    ]
-    assert not bag.exists()
+    )
 
 
 @pytest.mark.parametrize("script", SERVING_SCRIPTS)
@@ -284,15 +292,6 @@ def test_a_port_in_use_is_a_one_line_error_before_anything_runs(
 def test_a_bad_host_is_a_one_line_error_before_anything_runs(
     script: str, host: str, recorded: Recorded, tmp_path: Path
 ) -> None:
-    bag = tmp_path / "bag"
-    result = run_script(
-        *serving_command(script, bag, recorded),
-        address_option(script, "host"),
-        host,
-        timeout=PROCESS_TIMEOUT,
-    )
-    assert result.returncode == 2
-    (line,) = result.stderr.strip().splitlines()
+    line = refusal(script, "host", host, recorded, tmp_path)
     assert line.startswith(f"{script.removesuffix('.py')}: cannot serve on {host}:8765: ")
     assert "Failed to bind port" in line
-    assert not bag.exists()
