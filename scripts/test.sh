@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The fodiff test command: set up if needed, then lint (ruff), type-check (mypy) and run the
 # whole pytest suite. Extra arguments go to pytest (e.g. scripts/test.sh -k lockstep -x).
-# Exits non-zero on any failure, including "no test ran".
+# Ends with the number of skipped tests and why each was skipped. Exits non-zero on any
+# failure, including "no test ran".
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$root/scripts/setup.sh"
@@ -14,8 +15,29 @@ ruff check .
 echo "test: mypy"
 mypy
 echo "test: pytest"
+scratch="$(mktemp -d)"
+trap 'rm -rf "$scratch"' EXIT
 status=0
-python -m pytest "$@" || status=$?
+python -m pytest --junitxml="$scratch/pytest.xml" "$@" || status=$?
+python - "$scratch/pytest.xml" <<'EOF' || echo "test: could not read pytest's report" >&2
+"""Print the skipped tests of pytest's JUnit XML report, and why each was skipped."""
+import sys
+from pathlib import Path
+from xml.etree import ElementTree
+
+report = Path(sys.argv[1])
+if not report.is_file():
+    print("test: pytest wrote no report: skips unknown")
+    sys.exit(0)
+skips = [
+    (f"{case.get('classname')}.{case.get('name')}", skip.get("message", ""))
+    for case in ElementTree.parse(report).iter("testcase")
+    for skip in case.iter("skipped")
+]
+print(f"test: {len(skips)} skipped")
+for name, reason in skips:
+    print(f"test:   {name}: {reason}")
+EOF
 if [ "$status" = 5 ]; then
   echo "test: pytest collected no test" >&2
   exit 1

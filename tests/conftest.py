@@ -1,12 +1,12 @@
-"""Shared pytest fixtures: a fresh ROS domain per test, rclpy contexts, bounded waits.
+"""Shared pytest fixtures: a ROS domain of its own per test, rclpy contexts.
 
-Every test runs with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and its own ROS_DOMAIN_ID, so
-that other ROS processes on this machine (or another pytest run) never see its traffic.
+Every test runs with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and a ROS_DOMAIN_ID that no
+other live test on this machine holds (``fodiff_testing.domains``), so that other ROS
+processes (another pytest run, another xdist worker) never see its traffic.
 """
 
 from __future__ import annotations
 
-import itertools
 import os
 import signal
 from collections.abc import Iterator
@@ -14,17 +14,10 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+import rclpy
+from fodiff_testing.domains import reserved_domain
 
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-
-# Fast DDS accepts domain ids 0..232; start from a per-run offset so concurrent runs differ.
-_DOMAIN_RANGE = 200
-_domain_counter = itertools.count((os.getpid() * 37) % _DOMAIN_RANGE)
-
-
-def next_domain_id() -> int:
-    """A domain id not used by an earlier test of this run."""
-    return 10 + next(_domain_counter) % _DOMAIN_RANGE
 
 
 def _sigint_ignored() -> bool:
@@ -49,18 +42,17 @@ def sigint_for_children() -> None:
 
 
 @pytest.fixture(autouse=True)
-def ros_domain_id(monkeypatch: pytest.MonkeyPatch) -> int:
-    """Give every test (and every process it starts) its own ROS_DOMAIN_ID."""
-    domain = next_domain_id()
-    monkeypatch.setenv("ROS_DOMAIN_ID", str(domain))
-    monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-    return domain
+def ros_domain_id(monkeypatch: pytest.MonkeyPatch) -> Iterator[int]:
+    """Give every test (and every process it starts) a ROS_DOMAIN_ID held for it alone."""
+    with reserved_domain() as domain:
+        monkeypatch.setenv("ROS_DOMAIN_ID", str(domain))
+        monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+        yield domain
 
 
 @pytest.fixture
 def rclpy_context(ros_domain_id: int) -> Iterator[Any]:
     """An initialised rclpy context on the test's domain, shut down afterwards."""
-    rclpy = pytest.importorskip("rclpy")
     context = rclpy.context.Context()
     rclpy.init(context=context, domain_id=ros_domain_id)
     try:

@@ -1,13 +1,17 @@
-"""Subprocesses: run an entry script or Python code to its end, stop one we started by its
-PID, and read the process table."""
+"""Subprocesses: run an entry script or Python code to its end, read a running one's output
+with a timeout, stop one we started by its PID, and read the process table."""
 
 from __future__ import annotations
 
 import os
+import queue
 import subprocess
 import sys
-from collections.abc import Iterator, Mapping
+import threading
+import time
+from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
+from typing import IO
 
 ROOT = Path(__file__).resolve().parents[2]
 SCRIPTS = ROOT / "scripts"
@@ -69,3 +73,46 @@ def stop(process: subprocess.Popen[bytes] | subprocess.Popen[str], timeout: floa
     except subprocess.TimeoutExpired:
         process.kill()
         process.wait(timeout=timeout)
+
+
+class Lines:
+    """The lines of a child's text stream, read by a thread so that every wait has a timeout."""
+
+    def __init__(self, stream: IO[str]) -> None:
+        self.seen: list[str] = []  # the lines taken so far
+        self._queue: queue.Queue[str | None] = queue.Queue()  # None: the stream ended
+        self._ended = False
+        self._reader = threading.Thread(target=self._read, args=(stream,), daemon=True)
+        self._reader.start()
+
+    def _read(self, stream: IO[str]) -> None:
+        for line in stream:
+            self._queue.put(line)
+        self._queue.put(None)
+
+    def _take(self, timeout: float) -> str | None:
+        """The next line, or None when the stream ended or ``timeout`` passed first."""
+        if self._ended:
+            return None
+        try:
+            line = self._queue.get(timeout=max(0.0, timeout))
+        except queue.Empty:
+            return None
+        if line is None:
+            self._ended = True
+            return None
+        self.seen.append(line)
+        return line
+
+    def until(self, match: Callable[[str], bool], timeout: float) -> str | None:
+        """Take lines until one ``match``es (returned); None if the stream ends or time is up."""
+        deadline = time.monotonic() + timeout
+        while (line := self._take(deadline - time.monotonic())) is not None:
+            if match(line):
+                return line
+        return None
+
+    def text(self, timeout: float) -> str:
+        """Everything the stream held, once it ends (or what came within ``timeout``)."""
+        self.until(lambda _: False, timeout)
+        return "".join(self.seen)

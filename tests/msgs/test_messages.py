@@ -9,14 +9,12 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-
-rclpy = pytest.importorskip("rclpy")
-
-from fodiff_testing.processes import stop  # noqa: E402
-from fodiff_testing.waiting import spin_until  # noqa: E402
-from rclpy.executors import SingleThreadedExecutor  # noqa: E402
-from rclpy.serialization import deserialize_message, serialize_message  # noqa: E402
-from sample_messages import SAMPLES  # noqa: E402
+import rclpy
+from fodiff_testing.processes import stop
+from fodiff_testing.waiting import spin_until
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.serialization import deserialize_message, serialize_message
+from sample_messages import SAMPLES
 
 pytestmark = pytest.mark.ros
 

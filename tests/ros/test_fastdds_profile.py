@@ -59,11 +59,36 @@ def without_profile_variable() -> dict[str, str]:
     return {key: value for key, value in os.environ.items() if key != PROFILES_ENV}
 
 
-def test_fast_dds_reads_the_profile_without_complaint() -> None:
+def test_fast_dds_parses_fodiffs_profile_without_complaint() -> None:
     env = without_profile_variable() | {PROFILES_ENV: str(PROFILE)}
     output = output_of(PUBLISH, env)
     assert "published" in output
     assert "Error" not in output  # Fast DDS reports what it cannot parse as XMLPARSER Error
+
+
+# Each writer setting of the profile, its value there, and a value Fast DDS cannot parse.
+SETTINGS = [
+    ("disable_heartbeat_piggyback", "true", "maybe"),
+    ("nanosec", "100000000", "a tenth"),  # of heartbeat_period
+]
+
+
+@pytest.mark.parametrize(("setting", "value", "broken"), SETTINGS, ids=[s[0] for s in SETTINGS])
+def test_fast_dds_reads_each_writer_setting_of_the_named_profile(
+    tmp_path: Path, setting: str, value: str, broken: str
+) -> None:
+    # The same profile with one value spoilt: Fast DDS names that setting in its complaint,
+    # so it loads the file the variable names and parses the setting in its writer profile
+    # (the complaint-free parse of the test above is not the silence of an unread file).
+    text = PROFILE.read_text()
+    assert text.count(f"<{setting}>{value}</{setting}>") == 1
+    spoilt = tmp_path / "spoilt.xml"
+    spoilt.write_text(text.replace(f"<{setting}>{value}<", f"<{setting}>{broken}<"))
+    output = output_of(PUBLISH, without_profile_variable() | {PROFILES_ENV: str(spoilt)})
+    assert "published" in output
+    assert f"<{setting}> getXML" in output
+    assert "Error parsing publisher profile" in output
+    assert f"Error parsing '{spoilt}'" in output
 
 
 def test_a_node_process_names_fodiffs_profile(tmp_path: Path) -> None:

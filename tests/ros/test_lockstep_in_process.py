@@ -38,12 +38,15 @@ def test_metrics_only_monitor_records_the_field_metrics_alone(intra_process: boo
 
 
 def test_control_moves_robots_and_sprays_in_the_graph() -> None:
-    # Guards the identity test against a graph that only relays zeros.
-    reference = headless("static")
-    k_on = 250
-    assert np.all(reference.spray_rates[k_on + 1 :] < 0)
-    assert not np.allclose(reference.positions[-1], reference.positions[0])
-    assert np.all(reference.spray_rates[:k_on] == 0)
+    # Guards the identity tests against a graph (and a driver) that only relay zeros.
+    outcome = run_in_process(short("static"), wall_timeout=120.0)
+    assert outcome.complete, outcome.failures
+    result, k_on = outcome.result, 250  # control starts at t_on = 1 s
+    assert np.all(result.spray_rates[:k_on] == 0)
+    assert np.all(result.spray_rates[k_on + 1 :] < 0)  # every robot sprays
+    moved = np.linalg.norm(result.positions[-1] - result.positions[0], axis=-1)
+    assert moved.shape == (4,)
+    assert np.all(moved > 0.01)  # every robot left its start
 
 
 def test_bag_replays_into_the_same_time_series(tmp_path: Path) -> None:

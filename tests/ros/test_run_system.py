@@ -7,12 +7,11 @@ import os
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
 from fodiff_bringup.bag import messages, read_run
-from fodiff_testing.processes import SCRIPTS, process_table, run_script
+from fodiff_testing.processes import SCRIPTS, Lines, process_table, run_script
 from fodiff_testing.runs import SHORT_DURATION, assert_identical, headless, short
 
 pytestmark = pytest.mark.ros
@@ -86,20 +85,20 @@ def test_ctrl_c_stops_every_node_and_keeps_the_bag_whole(tmp_path: Path, layout:
     # A terminal's Ctrl-C signals the whole foreground process group: do the same.
     process = subprocess.Popen(
         [sys.executable, RUN_SYSTEM, *layout, "--realtime-factor", "0.5", "--bag", str(bag)],
-        stdout=subprocess.PIPE,
+        stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
         text=True,
         env=dict(os.environ),
         start_new_session=True,
     )
     try:
-        deadline = time.monotonic() + 120.0
         assert process.stderr is not None
-        for line in process.stderr:  # wait until a second of simulated time has passed
-            if line.startswith("t =   1.000") or time.monotonic() > deadline:
-                break
+        stderr = Lines(process.stderr)
+        # wait until a second of simulated time has passed (or two minutes, hung or not)
+        stderr.until(lambda line: line.startswith("t =   1.000"), timeout=120.0)
         os.killpg(process.pid, signal.SIGINT)
-        _, errors = process.communicate(timeout=60.0)
+        process.wait(timeout=60.0)
+        errors = stderr.text(timeout=10.0)
     finally:
         if process.poll() is None:
             os.killpg(process.pid, signal.SIGKILL)

@@ -3,15 +3,14 @@
 from __future__ import annotations
 
 import dataclasses
-import os
 
+# A missing rclpy or fodiff_msgs (a broken build) fails these tests, never skips them.
+import fodiff_msgs  # noqa: F401
 import pytest
-
-pytest.importorskip("rclpy")
-pytest.importorskip("fodiff_msgs")
-
+import rclpy  # noqa: F401
 from fodiff_bringup.launch import run_in_process
 from fodiff_core.scenario import preset
+from fodiff_testing.domains import reserved_domain
 from tools_support import PROCESS_TIMEOUT, RECORDED_DURATION, Recorded
 
 
@@ -24,9 +23,8 @@ def recorded(tmp_path_factory: pytest.TempPathFactory) -> Recorded:
     )
     folder = tmp_path_factory.mktemp("recorded")
     bag, summary = folder / "bag", folder / "run.json"
-    with pytest.MonkeyPatch.context() as patch:
-        # Domain ids above the per-test range of tests/conftest.py (10..209), at most 232.
-        patch.setenv("ROS_DOMAIN_ID", str(210 + os.getpid() % 23))
+    with pytest.MonkeyPatch.context() as patch, reserved_domain() as domain:
+        patch.setenv("ROS_DOMAIN_ID", str(domain))
         patch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
         outcome = run_in_process(scenario, bag=bag, wall_timeout=PROCESS_TIMEOUT)
     assert outcome.complete, outcome.failures
