@@ -5,15 +5,17 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
-import time
-from pathlib import Path
 from typing import Any
 
 import pytest
 from fodiff_actuator.actuator_node import ActuatorNode
 from fodiff_field.field_node import FieldNode
+from fodiff_ros.graph import spray_topic
 from fodiff_testing.processes import SCRIPTS, STATIC_YAML, run_script, stop
+from fodiff_testing.waiting import spin_until
 from rcl_interfaces.msg import ParameterType
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 pytestmark = pytest.mark.ros
@@ -64,7 +66,10 @@ def test_bad_parameter_stops_the_node_naming_it(script: str, args: list[str], na
     assert "allowed" in completed.stderr or "unknown" in completed.stderr
 
 
-def test_second_actuator_with_the_same_robot_id_stops(tmp_path: Path) -> None:
+def test_second_actuator_with_the_same_robot_id_stops(rclpy_context: Any) -> None:
+    watcher = Node("duplicate_watcher", context=rclpy_context)
+    executor = SingleThreadedExecutor(context=rclpy_context)
+    executor.add_node(watcher)
     first = subprocess.Popen(
         [sys.executable, str(SCRIPTS / "run_actuator.py"), "--id", "1",
          "--params", str(STATIC_YAML), "--ros-args", "-p", "lockstep.startup_timeout:=60.0"],
@@ -73,7 +78,10 @@ def test_second_actuator_with_the_same_robot_id_stops(tmp_path: Path) -> None:
         stderr=subprocess.DEVNULL,
     )
     try:
-        time.sleep(4.0)  # the first one passes its own duplicate check and announces itself
+        # the first one passes its own duplicate check and announces itself: its spray topic
+        assert spin_until(
+            executor, lambda: watcher.count_publishers(spray_topic(1)) == 1, timeout=60.0
+        )
         assert first.poll() is None
         second = run_node_script(
             "run_actuator.py", "--id", "1", "--ros-args", "-p", "duplicate_check:=5.0"
@@ -83,6 +91,8 @@ def test_second_actuator_with_the_same_robot_id_stops(tmp_path: Path) -> None:
         assert first.poll() is None  # the first one is not disturbed
     finally:
         stop(first)
+        executor.shutdown()
+        watcher.destroy_node()
 
 
 @pytest.mark.parametrize(("duplicate_check", "offered"), [(60.0, 0), (0.0, 1)])
