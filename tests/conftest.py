@@ -19,6 +19,19 @@ from fodiff_testing.domains import reserved_domain
 
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 
+# pytest-xdist (``-n 2 --dist loadgroup``) runs the tests of one group on one worker, one
+# after another (see fodiff_testing.processes.NODE_PROCESSES). The tests of a session-scoped
+# fixture share its group, so that it is made once.
+SESSION_FIXTURE_GROUPS = {"recorded": pytest.mark.xdist_group("recorded")}
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Put the tests of a session-scoped fixture in the fixture's xdist group."""
+    for item in items:
+        for fixture in getattr(item, "fixturenames", ()):
+            if fixture in SESSION_FIXTURE_GROUPS:
+                item.add_marker(SESSION_FIXTURE_GROUPS[fixture])
+
 
 def _sigint_ignored() -> bool:
     """Whether this process ignores SIGINT (Linux: the SigIgn mask of /proc/self/status)."""

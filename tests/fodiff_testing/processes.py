@@ -13,9 +13,16 @@ from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import IO
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[2]
 SCRIPTS = ROOT / "scripts"
 STATIC_YAML = ROOT / "ros2_ws" / "src" / "fodiff_bringup" / "config" / "static.yaml"
+
+# The tests that start a graph of node processes (seven interpreters on two cores) or look at
+# their scheduling and CPU placement: under pytest-xdist (--dist loadgroup) they run on one
+# worker, one after another, never two graphs of processes at once.
+NODE_PROCESSES = pytest.mark.xdist_group("node_processes")
 
 
 def run_script(script: str, *args: str, timeout: float = 180.0) -> subprocess.CompletedProcess[str]:

@@ -10,10 +10,10 @@ from typing import Any, TypeVar
 import pytest
 from fodiff_bringup.launch import run_processes
 from fodiff_bringup.placement import cpu_plan
-from fodiff_testing.processes import process_table
+from fodiff_testing.processes import NODE_PROCESSES, process_table
 from fodiff_testing.runs import assert_identical, headless, short
 
-pytestmark = [pytest.mark.ros, pytest.mark.slow]
+pytestmark = [pytest.mark.ros, pytest.mark.slow, NODE_PROCESSES]
 
 ACTUATORS = [f"actuator_{i}" for i in range(4)]
 NODES = ["field", "coordinator", *ACTUATORS]  # lockstep order

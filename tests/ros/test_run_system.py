@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 from fodiff_bringup.bag import messages, read_run
-from fodiff_testing.processes import SCRIPTS, Lines, process_table, run_script
+from fodiff_testing.processes import NODE_PROCESSES, SCRIPTS, Lines, process_table, run_script
 from fodiff_testing.runs import SHORT_DURATION, assert_identical, headless, short
 
 pytestmark = pytest.mark.ros
@@ -43,6 +43,7 @@ def test_main_job_prints_the_table_and_writes_json_and_bag(tmp_path: Path) -> No
     assert_identical(read_run(bag, short("static")), reference)
 
 
+@NODE_PROCESSES
 def test_headless_and_processes_layouts_write_the_same_json(tmp_path: Path) -> None:
     outputs = {}
     for layout in ("--headless", "--processes"):
@@ -79,6 +80,7 @@ def _group_members(group: int) -> list[int]:
 
 
 @pytest.mark.slow
+@NODE_PROCESSES
 @pytest.mark.parametrize("layout", [["--processes"], []], ids=["processes", "one process"])
 def test_ctrl_c_stops_every_node_and_keeps_the_bag_whole(tmp_path: Path, layout: list[str]) -> None:
     bag = tmp_path / "bag"

@@ -13,10 +13,11 @@ from typing import Any
 import pytest
 from fodiff_core.errors import ParameterError
 from fodiff_ros.scheduling import SCHEDULING_ENV, batch_thread, scheduling_choice
-from fodiff_testing.processes import run_python, run_script
+from fodiff_testing.processes import NODE_PROCESSES, run_python, run_script
 
 pytestmark = [
     pytest.mark.ros,
+    NODE_PROCESSES,
     pytest.mark.skipif(not hasattr(os, "SCHED_BATCH"), reason="Linux scheduling policies"),
 ]
 

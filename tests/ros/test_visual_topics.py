@@ -29,7 +29,8 @@ from rclpy.node import Node
 from sensor_msgs.msg import Image
 from visualization_msgs.msg import Marker, MarkerArray
 
-pytestmark = pytest.mark.ros
+# the module's recorded run is made once, on one xdist worker
+pytestmark = [pytest.mark.ros, pytest.mark.xdist_group("visual_topics")]
 
 ROBOTS = range(4)
 IMAGE_EVERY = 50  # the field's default image_every
