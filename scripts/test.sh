@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The fodiff test command: set up if needed, then lint (ruff), type-check (mypy) and run the
-# whole pytest suite. Extra arguments go to pytest (e.g. scripts/test.sh -k lockstep -x).
-# Ends with the number of skipped tests and why each was skipped. Exits non-zero on any
-# failure, including "no test ran".
+# whole pytest suite, on two pytest-xdist workers (tests/conftest.py says which tests share
+# one). Extra arguments go to pytest (e.g. scripts/test.sh -k lockstep -x; -n 0 runs the
+# tests in this process, one after another). Ends with the number of skipped tests and why
+# each was skipped. Exits non-zero on any failure, including "no test ran".
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$root/scripts/setup.sh"
@@ -18,7 +19,7 @@ echo "test: pytest"
 scratch="$(mktemp -d)"
 trap 'rm -rf "$scratch"' EXIT
 status=0
-python -m pytest --junitxml="$scratch/pytest.xml" "$@" || status=$?
+python -m pytest -n 2 --dist loadgroup --junitxml="$scratch/pytest.xml" "$@" || status=$?
 python - "$scratch/pytest.xml" <<'EOF' || echo "test: could not read pytest's report" >&2
 """Print the skipped tests of pytest's JUnit XML report, and why each was skipped."""
 import sys

@@ -33,16 +33,20 @@ class DomainsExhaustedError(RuntimeError):
 
 
 def _try_lock(path: Path) -> int | None:
-    """The open descriptor of ``path`` locked exclusively by us, or None if someone holds it."""
-    descriptor = os.open(path, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o666)
+    """A descriptor of ``path`` locked exclusively by us, or None if someone holds the lock.
+
+    Read-only, and created only when missing: another user's lock file (0o444) opens too,
+    also where the kernel refuses O_CREAT on others' files in sticky folders.
+    """
+    try:
+        descriptor = os.open(path, os.O_RDONLY | os.O_CLOEXEC)
+    except FileNotFoundError:
+        descriptor = os.open(path, os.O_RDONLY | os.O_CREAT | os.O_CLOEXEC, 0o444)
     try:
         fcntl.flock(descriptor, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except BlockingIOError:
         os.close(descriptor)
         return None
-    # for a person looking at the folder: who holds it
-    os.ftruncate(descriptor, 0)
-    os.write(descriptor, f"{os.getpid()}\n".encode())
     return descriptor
 
 
