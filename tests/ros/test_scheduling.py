@@ -18,7 +18,10 @@ from fodiff_testing.processes import NODE_PROCESSES, run_python, run_script
 pytestmark = [
     pytest.mark.ros,
     NODE_PROCESSES,
-    pytest.mark.skipif(not hasattr(os, "SCHED_BATCH"), reason="Linux scheduling policies"),
+    pytest.mark.skipif(
+        not hasattr(os, "SCHED_BATCH"),
+        reason="the machine has no SCHED_BATCH (Linux scheduling policies)",
+    ),
 ]
 
 # Reports, as JSON, the policy of a thread started before apply_scheduling, of one already
