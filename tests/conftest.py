@@ -15,6 +15,7 @@ from typing import Any
 
 import pytest
 import rclpy
+from fodiff_testing.alone import run_slot
 from fodiff_testing.domains import reserved_domain
 
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
@@ -52,6 +53,20 @@ def sigint_for_children() -> None:
     """
     if Path("/proc/self/status").is_file() and _sigint_ignored():
         signal.signal(signal.SIGINT, signal.default_int_handler)
+
+
+@pytest.fixture(autouse=True)
+def alone_or_together(
+    request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory
+) -> Iterator[None]:
+    """Under pytest-xdist, a test marked ``alone`` runs while no other test of the run does."""
+    if "PYTEST_XDIST_WORKER" not in os.environ:  # one process: one test at a time anyway
+        yield
+        return
+    alone = request.node.get_closest_marker("alone") is not None
+    # each worker's base temporary folder lies in the run's own folder
+    with run_slot(tmp_path_factory.getbasetemp().parent, alone=alone):
+        yield
 
 
 @pytest.fixture(autouse=True)

@@ -9,6 +9,7 @@ from functools import partial
 from typing import Any
 
 import numpy as np
+import pytest
 from fodiff_bringup.bag import messages
 from fodiff_bringup.replay import OTHER_TOPICS, replay, topic_qos
 from fodiff_msgs.msg import CoverageState, FieldState
@@ -30,6 +31,7 @@ def test_replay_gives_lockstep_topics_the_graphs_transient_local_qos() -> None:
     assert qos["/other"] == OTHER_TOPICS
 
 
+@pytest.mark.alone  # every /clock sample of a depth-1 writer: a busy CPU drops some
 def test_replay_republishes_every_field_state_and_clock_of_the_bag(
     recorded: Recorded, rclpy_context: Any
 ) -> None:
@@ -85,6 +87,7 @@ def test_replay_republishes_every_field_state_and_clock_of_the_bag(
     assert [c.clock for c in ticks] == clocks
 
 
+@pytest.mark.alone  # every /clock sample of a depth-1 writer: a busy CPU drops some
 def test_replay_plays_only_the_chosen_topics_and_the_clock(
     recorded: Recorded, rclpy_context: Any
 ) -> None:
