@@ -11,10 +11,10 @@ import pytest
 from fodiff_bringup.launch import run_processes
 from fodiff_ros.graph import actuator_node, node_names
 from fodiff_ros.tuning import cpu_plan
-from fodiff_testing.processes import process_table
+from fodiff_testing.processes import NODE_PROCESSES, process_table
 from fodiff_testing.runs import assert_identical, headless, short
 
-pytestmark = [pytest.mark.ros, pytest.mark.slow]
+pytestmark = [pytest.mark.ros, pytest.mark.slow, NODE_PROCESSES]
 
 ACTUATORS = [actuator_node(i) for i in range(4)]
 NODES = node_names(range(4))  # lockstep order

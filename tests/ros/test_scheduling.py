@@ -13,11 +13,15 @@ from typing import Any
 import pytest
 from fodiff_ros.errors import TuningError
 from fodiff_ros.tuning import SCHEDULING_ENV, Tuning, batch_thread
-from fodiff_testing.processes import run_python, run_script
+from fodiff_testing.processes import NODE_PROCESSES, run_python, run_script
 
 pytestmark = [
     pytest.mark.ros,
-    pytest.mark.skipif(not hasattr(os, "SCHED_BATCH"), reason="Linux scheduling policies"),
+    NODE_PROCESSES,
+    pytest.mark.skipif(
+        not hasattr(os, "SCHED_BATCH"),
+        reason="the machine has no SCHED_BATCH (Linux scheduling policies)",
+    ),
 ]
 
 # Reports, as JSON, the policy of a thread started before apply_scheduling, of one already
