@@ -9,7 +9,6 @@ import json
 
 import numpy as np
 import pytest
-
 from regression_fixture import FIXTURE, RUNS, compute
 
 _RTOL = 1e-10
