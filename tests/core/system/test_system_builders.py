@@ -110,3 +110,11 @@ def test_a_source_path_leaving_the_square_is_refused_before_the_run():
     with pytest.raises(ParameterError, match="leaves the unit square"):
         FieldStep(longer)  # the node's case: the scenario's own duration
     check_sources_in_square(PRESETS["static"], 10**5)  # a static source never leaves
+
+
+def test_robot_params_give_the_controllers_the_field_history_mode():
+    # the FOPI integrals of eqs. (20), (26) use the scenario's history, as the field does
+    params = robot_params(Scenario.from_parameters({"field.soe_tolerance": 1e-7}))
+    assert params.motion.history == params.spray.history == SOEHistory(tolerance=1e-7)
+    exact = robot_params(Scenario.from_parameters({"field.history": "exact"}))
+    assert exact.motion.history == exact.spray.history == ExactHistory()

@@ -114,10 +114,16 @@ def _unlimited_if_zero(value: float) -> float:
 
 
 def robot_params(scenario: Scenario) -> RobotParams:
-    """Dynamics and FOPI gains of every robot (eqs. 15, 17-20, 23, 26)."""
+    """Dynamics and FOPI gains of every robot (eqs. 15, 17-20, 23, 26).
+
+    The FOPI integrals take the field's history mode (``field.history``,
+    ``field.soe_tolerance``): with SOE a controller step costs the same at any time, and at
+    the default tolerance the paper's runs agree with the exact history to about 1e-12.
+    """
     motion = scenario.motion
     spray = scenario.spray
     method = scenario.control.integral_method
+    history = HISTORIES[scenario.field.history](scenario.field)
     return RobotParams(
         motion=MotionGains(
             hp=motion.hp,
@@ -126,6 +132,7 @@ def robot_params(scenario: Scenario) -> RobotParams:
             beta=motion.beta,
             form=motion.form,
             method=method,
+            history=history,
         ),
         spray=SprayGains(
             hpr=spray.hpr,
@@ -133,6 +140,7 @@ def robot_params(scenario: Scenario) -> RobotParams:
             gamma=spray.gamma,
             capacity=_unlimited_if_zero(spray.capacity),
             method=method,
+            history=history,
         ),
         dynamics=Dynamics(
             order=motion.order,
