@@ -78,9 +78,12 @@ class MotionLaw:
         return self._integral.value
 
     def force(self, position: np.ndarray, centroid: np.ndarray, mass: float) -> np.ndarray:
-        """Push the error ``lbar - l`` at this step and return the force ``f``."""
+        """Push the error ``lbar - l`` at this step and return the force ``f``.
+
+        The inputs are finite float64 2-vectors, as ``Robot.control`` checks them.
+        """
         error = centroid - position
-        integral = self._integral.update(error)
+        integral = self._integral.advance(error)
         gains = self.gains
         force: np.ndarray = self._scale(mass) * (gains.hp * error + gains.hi * integral)
         return force  # eq. (19) / eq. (23)

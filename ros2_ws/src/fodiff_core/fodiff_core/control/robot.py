@@ -115,6 +115,18 @@ class Robot:
         return self._velocity.copy()
 
     @property
+    def position_xy(self) -> tuple[float, float]:
+        """Position at ``t_k`` as two Python floats (no array made)."""
+        x, y = self._position.tolist()
+        return (x, y)
+
+    @property
+    def velocity_xy(self) -> tuple[float, float]:
+        """Velocity at ``t_k`` as two Python floats (no array made)."""
+        x, y = self._velocity.tolist()
+        return (x, y)
+
+    @property
     def sprayed(self) -> float:
         """Neutraliser spent so far."""
         return self._spray.sprayed

@@ -12,6 +12,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from fodiff_core.errors import check_real
 from fodiff_core.fractional import ExactHistory, HistoryMode, IntegralSpec, make_integral
 
@@ -77,9 +79,12 @@ class SprayLaw:
         return self.gains.capacity - self._sprayed
 
     def rate(self, mean: float) -> float:
-        """Push ``phibar`` at this step and return the spray rate ``u_s <= 0`` held over it."""
+        """Push ``phibar`` at this step and return the spray rate ``u_s <= 0`` held over it.
+
+        ``mean`` is a finite float, as ``Robot.control`` checks it.
+        """
         gains = self.gains
-        integral = float(self._integral.update(mean))
+        integral = float(self._integral.advance(np.array(mean)))
         rate = min(-gains.hpr * mean - gains.hir * integral, 0.0)  # eq. (26), neutralise only
         remaining = self.remaining
         if -rate * self._dt < remaining:

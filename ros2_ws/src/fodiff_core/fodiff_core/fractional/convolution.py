@@ -75,7 +75,11 @@ class ExactConvolution:
 
 
 class SOEConvolution:
-    """Exact for lags below ``weights.local``, one recursive state per exponential above."""
+    """Exact for lags below ``weights.local``, one recursive state per exponential above.
+
+    One buffer holds the exponential states ``U_l`` (first rows) and the exact window
+    ``x_{n-local+2} .. x_n`` (last rows), so ``history()`` is one weighted sum over its rows.
+    """
 
     def __init__(
         self, weights: ConvolutionWeights, shape: tuple[int, ...], mode: SOEHistory
@@ -85,11 +89,13 @@ class SOEConvolution:
         local = weights.local
         self._shape = shape
         self._size, width = _flat_width(shape)
-        self._near = weights.exact(local)[1:][::-1]      # W_{local-1} .. W_1
-        self._recent = np.zeros((local - 1, width))      # x_{n-local+2} .. x_n
-        self._coefficients = tail.coefficients
+        terms = tail.ratios.size
+        self._terms = terms
+        # Σ_l c_l U_l then W_{local-1} .. W_1 against the window
+        self._weights = np.concatenate([tail.coefficients, weights.exact(local)[1:][::-1]])
+        self._rows = np.zeros((terms + local - 1, width))
+        self._states = self._rows[:terms]
         self._ratios = tail.ratios[:, np.newaxis]
-        self._states = np.zeros((tail.ratios.size, width))
         self._incoming = np.zeros(width)
         self._max_lag = tail.max_lag
         self._t_max = mode.t_max
@@ -104,21 +110,21 @@ class SOEConvolution:
                     f"SOEHistory.t_max = {self._t_max!r} is too short: the run needs lag "
                     f"{self._count} > {self._max_lag}; raise t_max"
                 )
-            far = np.einsum("l,lj->j", self._coefficients, self._states)
-            near = np.einsum("l,lj->j", self._near, self._recent)
-            self._cached = (far + near)[: self._size].reshape(self._shape)
+            total = np.einsum("l,lj->j", self._weights, self._rows)
+            self._cached = total[: self._size].reshape(self._shape)
         return self._cached
 
     def push(self, sample: FloatArray) -> None:
         """Shift the exact window; the sample leaving it enters every exponential state."""
-        flat = self._incoming
-        flat[: self._size] = sample.ravel()
-        if self._recent.shape[0]:
-            leaving = self._recent[0].copy()
-            self._recent[:-1] = self._recent[1:]
-            self._recent[-1] = flat
+        rows, terms, size = self._rows, self._terms, self._size
+        if rows.shape[0] > terms:
+            leaving = rows[terms].copy()
+            if rows.shape[0] > terms + 1:
+                rows[terms:-1] = rows[terms + 1 :]
+            rows[-1, :size] = sample.ravel()
         else:
-            leaving = flat
+            leaving = self._incoming
+            leaving[:size] = sample.ravel()
         self._states *= self._ratios
         self._states += leaving
         self._count += 1

@@ -91,22 +91,33 @@ class RLIntegral:
         Raises:
             ParameterError: the sample has the wrong shape or a non-finite entry.
         """
-        value = as_sample("RLIntegral.update(sample)", sample, self._shape)
+        return self.advance(as_sample("RLIntegral.update(sample)", sample, self._shape)).copy()
+
+    def advance(self, value: FloatArray) -> FloatArray:
+        """``update`` for a sample its caller has checked: float64, finite, of the shape.
+
+        For callers that validate at their own boundary (the FOPI laws, whose inputs the
+        robot checks), so the hot loop checks nothing twice. Returns the new value, a
+        read-only array.
+        """
         self._step += 1
         if self._first is None:
-            self._first = value
-            self._value = np.zeros(self._shape)
+            self._first = value.copy()
+            result = np.zeros(self._shape)
         else:
             t = self._step * self._dt
             rest = value - self._first
             # eq. (3): I^β f_0 = f_0 t^β/Γ(β+1) exactly, plus the rule applied to f - f_0
-            self._value = (
+            result = (
                 self._first * (self._constant * t**self.spec.order)
                 + self._w0 * rest
                 + self._convolution.history()
             )
             self._convolution.push(rest)
-        return self._value.copy()
+        result = np.asarray(result)
+        result.flags.writeable = False
+        self._value = result
+        return result
 
 
 def make_integral(spec: IntegralSpec, dt: float, shape: tuple[int, ...] = ()) -> RLIntegral:

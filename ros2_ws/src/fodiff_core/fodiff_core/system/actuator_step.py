@@ -9,7 +9,7 @@ from fodiff_core.control import Robot
 from fodiff_core.errors import StepOrderError, check_int
 from fodiff_core.scenario import Scenario
 from fodiff_core.system.builders import robot_params
-from fodiff_core.system.snapshots import ActuatorSnapshot, SprayCommandData, point
+from fodiff_core.system.snapshots import ActuatorSnapshot, SprayCommandData
 
 
 class ActuatorStep:
@@ -45,8 +45,8 @@ class ActuatorStep:
         return ActuatorSnapshot(
             step=self._step,
             robot_id=self.robot_id,
-            position=point(self._robot.position),
-            velocity=point(self._robot.velocity),
+            position=self._robot.position_xy,
+            velocity=self._robot.velocity_xy,
             sprayed=float(self._robot.sprayed),
         )
 
@@ -74,7 +74,7 @@ class ActuatorStep:
             )
         if self._motion is not None:
             raise StepOrderError(f"robot {self.robot_id}: control called twice at step {step}")
-        position = point(self._robot.position)
+        position = self._robot.position_xy
         if self._enabled:
             command = self._robot.control(self._robot.t, centroid, mass, mean)
             self._motion, rate = command.motion, float(command.spray_rate)
