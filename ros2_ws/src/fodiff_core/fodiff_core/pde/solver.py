@@ -7,11 +7,11 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 import scipy.sparse as sp
-from scipy.sparse.linalg import splu
 
 from fodiff_core.errors import ParameterError, check_finite_array
 from fodiff_core.fractional import CaputoL1
 from fodiff_core.pde.boundary import assemble_boundary
+from fodiff_core.pde.implicit import implicit_solve
 from fodiff_core.pde.laplacian import flux_matrix
 from fodiff_core.pde.metrics import FieldMetrics, field_metrics
 from fodiff_core.pde.model import FieldModel
@@ -40,8 +40,9 @@ class FieldSolver:
     with ``c0``/``memory`` the L1 scheme of the tempered Caputo derivative (eq. 10,
     ``fractional.CaputoL1``), ``L_h`` the finite-volume 5-point Laplacian with the walls'
     Robin terms, and ``f^{k+1}`` the inputs of the step. The equation is multiplied by the
-    node weights, so the constant matrix ``c0 W - k (A + R)`` is symmetric; it is
-    factorised once.
+    node weights, so the constant matrix ``c0 W - k (A + R)`` is symmetric; its solve
+    is set up once (``pde.implicit``: the DCT-I basis for zero-flux walls
+    without clipping, else sparse LU).
 
     Inputs of a step: the point sources at ``t_{k+1}`` (position and strength, implicit);
     the sprays as given to ``advance``, i.e. at the robots' positions at ``t_k`` and with
@@ -102,9 +103,11 @@ class FieldSolver:
         # eq. (10) times W: k (A + R) is the diffusion with the walls' Robin terms.
         operator = sp.csr_matrix(model.k * (flux_matrix(grid) + sp.diags(terms.robin_diag)))
         rows = operator[self._free]
-        system = sp.diags(self._derivative.c0 * self._free_weights) - rows[:, self._free]
-        # the symmetric pattern suits the minimum-degree ordering of A^T + A
-        self._solve = splu(sp.csc_matrix(system), permc_spec="MMD_AT_PLUS_A").solve
+        c0 = self._derivative.c0
+        system = sp.diags(c0 * self._free_weights) - rows[:, self._free]
+        self._solve = implicit_solve(
+            grid, model.boundary, clip_negative=model.clip_negative, c0=c0, k=model.k, system=system
+        )
         self._constant = model.k * terms.robin_const[self._free] + rows[:, fixed] @ phi[fixed]
         # settle(): the last solved phi, not yet in the L1 history, and the next step's
         # spray-free inputs (history term, point sources).

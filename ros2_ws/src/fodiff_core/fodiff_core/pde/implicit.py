@@ -1,0 +1,102 @@
+"""The implicit step's linear solve ``(c0 W - k (A + R)) phi = b``, chosen by the walls.
+
+With zero-flux walls (Neumann, ``p2 = 0``) on the vertex-centred grid the operator is
+separable, ``W = W_y ⊗ W_x``, ``A = W_y ⊗ S_x + S_y ⊗ W_x``, and each axis pair
+``(S, W)`` has the cosines ``cos(π m i / n)`` of the DCT-I as its generalised
+eigenvectors, with eigenvalues ``-4 n^2 sin^2(π m / 2n)``. Then
+``phi = V_y [(V_y^T B V_x) / D] V_x^T``: four small dense products instead of a sparse
+triangular solve. Robin and Dirichlet walls keep the sparse LU factorisation, and so does
+a field clipped at zero: ``c0 W - k (A + R)`` is an M-matrix, so the LU's triangular sweeps
+add only terms of one sign and keep phi >= 0 exactly for inputs >= 0, where the cosine
+basis leaves round-off negatives (1e-17) that the clip would count as wasted neutraliser.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from types import MappingProxyType
+
+import numpy as np
+import numpy.typing as npt
+import scipy.sparse as sp
+from scipy.sparse.linalg import splu
+
+from fodiff_core.pde.boundary import Boundary
+from fodiff_core.pde.grid import Grid
+
+FloatArray = npt.NDArray[np.float64]
+LinearSolve = Callable[[FloatArray], FloatArray]
+"""``b -> phi`` on the free nodes (flat, row-major)."""
+
+
+def _cosine_basis(n: int) -> tuple[FloatArray, FloatArray]:
+    """``(V, mu)`` of one axis of ``n`` subdivisions: ``S V = W V diag(mu)``, ``V^T W V = I``."""
+    index = np.arange(n + 1)
+    basis = np.cos(np.pi * np.outer(index, index) / n)  # DCT-I, column m = mode m
+    weights = np.full(n + 1, 1.0 / n)
+    weights[[0, -1]] *= 0.5
+    basis /= np.sqrt(weights @ basis**2)
+    eigenvalues = -4.0 * n**2 * np.sin(np.pi * index / (2 * n)) ** 2
+    return basis, eigenvalues
+
+
+def cosine_solve(grid: Grid, c0: float, k: float) -> LinearSolve:
+    """Solve ``(c0 W - k A) phi = b`` for zero-flux walls by the DCT-I eigenbasis."""
+    vx, mux = _cosine_basis(grid.nx)
+    vy, muy = _cosine_basis(grid.ny)
+    inverse = 1.0 / (c0 - k * (muy[:, np.newaxis] + mux[np.newaxis, :]))
+    vxt, vyt = vx.T.copy(), vy.T.copy()
+    shape = grid.shape
+
+    def solve(rhs: FloatArray) -> FloatArray:
+        spectrum = (vyt @ rhs.reshape(shape) @ vx) * inverse
+        result: FloatArray = (vy @ spectrum @ vxt).ravel()
+        return result
+
+    return solve
+
+
+def sparse_lu_solve(system: sp.spmatrix) -> LinearSolve:
+    """Factorise ``system`` once (any walls); the solve is two sparse triangular sweeps."""
+    # the symmetric pattern suits the minimum-degree ordering of A^T + A
+    solve: LinearSolve = splu(sp.csc_matrix(system), permc_spec="MMD_AT_PLUS_A").solve
+    return solve
+
+
+def _cosine_applies(boundary: Boundary, clip_negative: bool) -> bool:
+    walls = (boundary.left, boundary.right, boundary.bottom, boundary.top)
+    zero_flux = all(wall.kind == "neumann" and wall.p2 == 0.0 for wall in walls)
+    return zero_flux and not clip_negative
+
+
+# (grid, c0, k, system) -> solve; keyed by whether the cosine solve applies
+_SOLVERS: Mapping[bool, Callable[[Grid, float, float, sp.spmatrix], LinearSolve]] = (
+    MappingProxyType(
+        {
+            True: lambda grid, c0, k, system: cosine_solve(grid, c0, k),
+            False: lambda grid, c0, k, system: sparse_lu_solve(system),
+        }
+    )
+)
+
+
+def implicit_solve(
+    grid: Grid,
+    boundary: Boundary,
+    *,
+    clip_negative: bool,
+    c0: float,
+    k: float,
+    system: sp.spmatrix,
+) -> LinearSolve:
+    """The solve of ``system = c0 W - k (A + R)`` on the free nodes, fastest for the walls.
+
+    Args:
+        grid: The grid.
+        boundary: The walls; all zero-flux (and no clip) selects the cosine solve.
+        clip_negative: Whether the field is clipped at 0 (the LU keeps the sign exactly).
+        c0: The L1 weight of the newest sample.
+        k: The diffusion coefficient.
+        system: The same operator, assembled on the free nodes (used by the sparse LU).
+    """
+    return _SOLVERS[_cosine_applies(boundary, clip_negative)](grid, c0, k, system)
