@@ -16,12 +16,10 @@ import tempfile
 import time
 from collections import Counter
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import rclpy
-from fodiff_core.driver import RunResult
 from fodiff_core.scenario import Scenario, scenario_yaml
 from fodiff_core.system import FieldSnapshot
 from fodiff_ros.executors import make_executor
@@ -37,6 +35,7 @@ from rclpy.task import Future
 
 from fodiff_bringup.graph import build_nodes
 from fodiff_bringup.monitor import MonitorNode
+from fodiff_bringup.outcome import Outcome
 from fodiff_bringup.placement import bind, node_cpus
 from fodiff_bringup.recorder import RecorderNode
 
@@ -50,22 +49,6 @@ OVER_CHECK_PERIOD = 0.05
 STOP_GRACE = 10.0
 # Wall seconds the monitor may still receive messages once every node process has ended.
 MONITOR_GRACE = 5.0
-
-
-@dataclass
-class Outcome:
-    """How a run on the graph ended."""
-
-    result: RunResult
-    complete: bool  # every step of the scenario was recorded
-    failures: list[str] = field(default_factory=list)  # one line per node that failed
-    wall_seconds: float = 0.0
-    rejected: dict[str, int] = field(default_factory=dict)  # node -> malformed messages
-
-    @property
-    def exit_code(self) -> int:
-        """0 when every node succeeded and the run is complete."""
-        return 0 if self.complete and not self.failures else 1
 
 
 def repo_root() -> Path:

@@ -21,9 +21,8 @@ from fodiff_core.errors import ParameterError
 from fodiff_core.scenario import PRESETS, Scenario, load_scenario
 from fodiff_core.system import FieldSnapshot, check_sources_in_square
 from fodiff_ros.scheduling import scheduling_choice
-from rclpy.executors import ExternalShutdownException
 
-from fodiff_bringup.launch import Outcome, run_in_process, run_processes
+from fodiff_bringup.outcome import Outcome
 from fodiff_bringup.placement import pinning_choice
 
 
@@ -132,6 +131,39 @@ def parser() -> argparse.ArgumentParser:
     return result
 
 
+def run_on_graph(
+    options: argparse.Namespace, scenario: Scenario, progress: ProgressLine
+) -> Outcome:
+    """Run on the ROS graph, one process or one per node; Ctrl-C raises KeyboardInterrupt.
+
+    rclpy and the launcher are imported here, so a headless run never loads them.
+    """
+    from rclpy.executors import ExternalShutdownException  # noqa: PLC0415
+
+    from fodiff_bringup.launch import run_in_process, run_processes  # noqa: PLC0415
+
+    node_options = {"lockstep.timeout": options.timeout, "realtime_factor": options.realtime_factor}
+    try:
+        if options.processes:
+            return run_processes(
+                scenario,
+                bag=options.bag,
+                progress=progress,
+                ros_arguments=["-p", f"lockstep.timeout:={options.timeout!r}"],
+                field_arguments=["-p", f"realtime_factor:={options.realtime_factor!r}"],
+                metrics_only=True,
+            )
+        return run_in_process(
+            scenario,
+            bag=options.bag,
+            node_options=node_options,
+            progress=progress,
+            metrics_only=True,
+        )
+    except ExternalShutdownException:  # Ctrl-C: rclpy may raise this instead
+        raise KeyboardInterrupt from None
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line ``argv``; return the exit code."""
     options = parser().parse_args(argv)
@@ -163,28 +195,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         f"{'on' if scenario.control.enabled else 'off'}, {scenario.n_steps} steps, {layout}",
         file=sys.stderr,
     )
-    node_options = {"lockstep.timeout": options.timeout, "realtime_factor": options.realtime_factor}
     try:
         if options.headless:
             outcome = Outcome(driver.run(scenario, progress=progress.headless), True)
-        elif options.processes:
-            outcome = run_processes(
-                scenario,
-                bag=options.bag,
-                progress=progress,
-                ros_arguments=["-p", f"lockstep.timeout:={options.timeout!r}"],
-                field_arguments=["-p", f"realtime_factor:={options.realtime_factor!r}"],
-                metrics_only=True,
-            )
         else:
-            outcome = run_in_process(
-                scenario,
-                bag=options.bag,
-                node_options=node_options,
-                progress=progress,
-                metrics_only=True,
-            )
-    except (KeyboardInterrupt, ExternalShutdownException):  # Ctrl-C: rclpy may raise either
+            outcome = run_on_graph(options, scenario, progress)
+    except KeyboardInterrupt:
         print("\nrun_system: interrupted; every node stopped, the bag is closed", file=sys.stderr)
         return 130
     for failure in outcome.failures:
