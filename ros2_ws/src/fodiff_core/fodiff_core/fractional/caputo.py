@@ -91,13 +91,23 @@ class CaputoL1:
         Raises:
             ParameterError: the sample has the wrong shape or a non-finite entry.
         """
-        value = as_sample("CaputoL1.update(sample)", sample, self._shape)
+        return self.advance(as_sample("CaputoL1.update(sample)", sample, self._shape)).copy()
+
+    def advance(self, value: FloatArray) -> FloatArray:
+        """``update`` for a sample its caller has checked: float64, finite, of the shape.
+
+        For the field solver, whose inputs are checked where they enter, so the step
+        checks nothing twice. Keeps ``value`` (the caller must not change it afterwards);
+        returns the new value, a read-only array.
+        """
         if self._last is None:
-            self._value = np.zeros(self._shape)
+            result = np.zeros(self._shape)
         else:
             # eq. (1) on e^{λt} f (the tempered derivative of eq. 10), L1 scheme
-            self._value = self.c0 * value - self.memory()
+            result = np.asarray(self.c0 * value - self.memory())
             self._convolution.push(value - self._decay * self._last)
+        result.flags.writeable = False
+        self._value = result
         self._last = value
         self._step += 1
-        return self._value.copy()
+        return result

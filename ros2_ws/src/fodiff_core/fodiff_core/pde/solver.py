@@ -189,7 +189,7 @@ class FieldSolver:
         """The next step's weighted history term (free nodes) and point-source inflow."""
         if self._prepared is None:
             if self._uncommitted is not None:
-                self._derivative.update(self._uncommitted)
+                self._derivative.advance(self._uncommitted)
                 self._uncommitted = None
             t_next = (self.step + 1) * self.model.dt
             self._prepared = (
