@@ -8,8 +8,10 @@ Run (inside the environment, ``source scripts/env.sh``)::
 
 ``--against`` runs the same measurements on the packages of another source tree (e.g.
 ``git archive b8a9973 | tar -x -C /tmp/base``) in a subprocess, so both columns come from
-one run on the same machine. The machine is shared: compare the columns, not the absolute
-numbers of two days.
+one run on the same machine. Times are CPU seconds of the process (``time.process_time``,
+and the children's user + system time for whole processes): on a shared machine they vary
+far less than wall time, which another job's load stretches. Compare the columns, not the
+absolute numbers of two days.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import subprocess
 import sys
 import time
@@ -44,7 +47,7 @@ def _breakdown(duration: float) -> dict[str, float]:
 
     scenario = PRESETS["static"]
     n_steps = round(duration / scenario.field.dt)
-    clock = time.perf_counter
+    clock = time.process_time
     start = clock()
     field, coordinator = FieldStep(scenario, n_steps), CoordinatorStep(scenario)
     actuators = [ActuatorStep(scenario, i) for i in range(scenario.robots.count)]
@@ -83,36 +86,41 @@ def _breakdown(duration: float) -> dict[str, float]:
     return {name: 1e6 * seconds / n_steps for name, seconds in spent.items()}
 
 
+def _children_cpu() -> float:
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
 def _whole_process(duration: float) -> float:
-    """Best wall seconds of ``run_system --headless --duration`` as a fresh process."""
+    """Best CPU seconds of ``run_system --headless --duration`` as a fresh process."""
     best = float("inf")
     for _ in range(_REPEATS):
-        start = time.perf_counter()
+        start = _children_cpu()
         subprocess.run(
             [sys.executable, "-c", _RUN_SYSTEM, "--headless", "--duration", str(duration)],
             check=True,
             stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL,
         )
-        best = min(best, time.perf_counter() - start)
+        best = min(best, _children_cpu() - start)
     return best
 
 
 def _long_run(duration: float) -> dict[str, float]:
-    """Wall seconds of a static controlled run, and its step cost early and late."""
+    """CPU seconds of a static controlled run, and its step cost early and late."""
     from fodiff_core.driver import run  # noqa: PLC0415
     from fodiff_core.scenario import PRESETS  # noqa: PLC0415
 
     scenario = PRESETS["static"]
     stamps: list[tuple[int, float]] = []
-    start = time.perf_counter()
+    start = time.process_time()
     run(
         scenario,
         duration,
-        progress=lambda k, n: stamps.append((k, time.perf_counter())),
+        progress=lambda k, n: stamps.append((k, time.process_time())),
         progress_every=100,
     )
-    wall = time.perf_counter() - start
+    wall = time.process_time() - start
     n_steps = stamps[-1][0]
     first = round(scenario.control.t_on / scenario.field.dt)
     tenth = n_steps // 10
@@ -174,12 +182,12 @@ def _table(results: list[dict[str, Any]]) -> str:
     targets = {"0.2": "", "6.0": "<= 0.8 s", "24.0": "<= 2.0 s"}
     for duration, target in targets.items():
         values = [result["process_s"][duration] for result in results]
-        row(f"run_system --headless --duration {duration} (process)", values, "s", target)
+        row(f"run_system --headless --duration {duration} (process, CPU)", values, "s", target)
     longs = [result["long"] for result in results if result["long"] is not None]
     if longs:
         mine = longs[-1]
         lines.append(
-            f"| 600 s static controlled (in process) | {mine['wall']:.1f} s | | | <= 60 s |"
+            f"| 600 s static controlled (in process, CPU) | {mine['wall']:.1f} s | | | <= 60 s |"
         )
         lines.append(
             f"| 600 s: step cost first tenth after t_on / last tenth | {mine['early_us']:.0f} us / "

@@ -71,7 +71,7 @@ class CaputoL1:
 
     @property
     def value(self) -> FloatArray:
-        """The last value returned by ``update`` (zeros before)."""
+        """The last value returned by ``update`` (zeros before; ``commit`` forms none)."""
         return self._value.copy()
 
     def memory(self) -> FloatArray:
@@ -91,23 +91,24 @@ class CaputoL1:
         Raises:
             ParameterError: the sample has the wrong shape or a non-finite entry.
         """
-        return self.advance(as_sample("CaputoL1.update(sample)", sample, self._shape)).copy()
-
-    def advance(self, value: FloatArray) -> FloatArray:
-        """``update`` for a sample its caller has checked: float64, finite, of the shape.
-
-        For the field solver, whose inputs are checked where they enter, so the step
-        checks nothing twice. Keeps ``value`` (the caller must not change it afterwards);
-        returns the new value, a read-only array.
-        """
+        value = as_sample("CaputoL1.update(sample)", sample, self._shape)
         if self._last is None:
-            result = np.zeros(self._shape)
+            self._value = np.zeros(self._shape)
         else:
             # eq. (1) on e^{λt} f (the tempered derivative of eq. 10), L1 scheme
-            result = np.asarray(self.c0 * value - self.memory())
+            self._value = np.asarray(self.c0 * value - self.memory())
+        self.commit(value)
+        return self._value.copy()
+
+    def commit(self, value: FloatArray) -> None:
+        """Commit ``f_{n+1}`` without forming ``D f(t_{n+1})``, for a checked sample.
+
+        For the implicit field step, which needs only ``memory()`` and whose inputs are
+        checked where they enter: the sample is float64, finite, of the operator's shape,
+        and kept (the caller must not change it afterwards). ``value`` still holds the last
+        ``update``'s result.
+        """
+        if self._last is not None:
             self._convolution.push(value - self._decay * self._last)
-        result.flags.writeable = False
-        self._value = result
         self._last = value
         self._step += 1
-        return result

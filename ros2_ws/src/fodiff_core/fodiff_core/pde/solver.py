@@ -156,9 +156,9 @@ class FieldSolver:
             shares = footprints(
                 self.model.grid, self.model.spray_shape, [spray.position for spray in spraying]
             )
-            for spray, share in zip(spraying, shares, strict=True):
-                # eq. (10): g(x, y; l_i) u_si with g normalised to a unit discrete integral.
-                inflow += spray.rate * share.ravel()
+            rates = np.array([spray.rate for spray in spraying])
+            # eq. (10): sum_i g(x, y; l_i) u_si, g normalised to a unit discrete integral
+            inflow += rates @ shares.reshape(rates.size, -1)
         if forcing is not None:
             inflow += self._weights * _node_array("forcing", forcing, self._shape).ravel()
 
@@ -189,7 +189,7 @@ class FieldSolver:
         """The next step's weighted history term (free nodes) and point-source inflow."""
         if self._prepared is None:
             if self._uncommitted is not None:
-                self._derivative.advance(self._uncommitted)
+                self._derivative.commit(self._uncommitted)
                 self._uncommitted = None
             t_next = (self.step + 1) * self.model.dt
             self._prepared = (
