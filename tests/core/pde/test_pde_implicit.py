@@ -1,10 +1,15 @@
-"""The cosine (DCT-I) solve of zero-flux walls agrees with the sparse LU of the same system."""
+"""The cosine (DCT-I) and banded Cholesky solves of zero-flux walls agree with the sparse LU."""
 
 import numpy as np
 import pytest
 import scipy.sparse as sp
 from fodiff_core.pde import Boundary, Grid, Wall, flux_matrix
-from fodiff_core.pde.implicit import cosine_solve, implicit_solve, sparse_lu_solve
+from fodiff_core.pde.implicit import (
+    banded_cholesky_solve,
+    cosine_solve,
+    implicit_solve,
+    sparse_lu_solve,
+)
 
 
 def _system(grid: Grid, c0: float, k: float) -> sp.csr_matrix:
@@ -12,15 +17,16 @@ def _system(grid: Grid, c0: float, k: float) -> sp.csr_matrix:
 
 
 @pytest.mark.parametrize(("nx", "ny"), [(30, 30), (20, 7), (2, 3)])
-def test_cosine_and_lu_solves_agree_to_1e_12(nx: int, ny: int) -> None:
+def test_cosine_cholesky_and_lu_solves_agree_to_1e_12(nx: int, ny: int) -> None:
     grid = Grid(nx=nx, ny=ny)
     c0, k = 47.7, 0.01 * 40.0  # a stiff k as well as the paper's c0 at dt = 0.004
     system = _system(grid, c0, k)
     rhs = np.random.default_rng(3).normal(size=grid.shape).ravel()
     lu = sparse_lu_solve(system)(rhs)
-    cosine = cosine_solve(grid, c0, k)(rhs)
-    assert np.max(np.abs(cosine - lu)) <= 1e-12 * np.max(np.abs(lu))
-    np.testing.assert_allclose(system @ cosine, rhs, rtol=0.0, atol=1e-12 * np.max(np.abs(rhs)))
+    for solve in (cosine_solve(grid, c0, k), banded_cholesky_solve(system)):
+        phi = solve(rhs)
+        assert np.max(np.abs(phi - lu)) <= 1e-12 * np.max(np.abs(lu))
+        np.testing.assert_allclose(system @ phi, rhs, rtol=0.0, atol=1e-12 * np.max(np.abs(rhs)))
 
 
 def test_cosine_solve_conserves_the_amount_of_the_right_hand_side() -> None:
@@ -32,13 +38,14 @@ def test_cosine_solve_conserves_the_amount_of_the_right_hand_side() -> None:
     assert amount == pytest.approx(rhs.sum() / 47.7, rel=1e-13)
 
 
-def test_lu_keeps_the_field_nonnegative_exactly_where_the_cosine_solve_does_not() -> None:
-    # why a clipped field keeps the LU: a point source, the uncontrolled case
+def test_triangular_solves_keep_the_field_nonnegative_exactly_where_the_cosine_does_not():
+    # why a clipped field takes a triangular solve: a point source, the uncontrolled case
     grid = Grid(nx=30, ny=30)
     system = _system(grid, 47.7, 0.01)
     rhs = np.zeros(grid.shape)
     rhs[6, 24] = 20.0
     assert np.min(sparse_lu_solve(system)(rhs.ravel())) >= 0.0
+    assert np.min(banded_cholesky_solve(system)(rhs.ravel())) >= 0.0
     assert np.min(cosine_solve(grid, 47.7, 0.01)(rhs.ravel())) < 0.0
 
 
@@ -47,7 +54,7 @@ def test_lu_keeps_the_field_nonnegative_exactly_where_the_cosine_solve_does_not(
     [
         (Wall(), False, "cosine"),
         (Wall(p1=0.5), False, "cosine"),  # a constant flux leaves the matrix unchanged
-        (Wall(), True, "lu"),
+        (Wall(), True, "cholesky"),
         (Wall(p2=-1.0), False, "lu"),
         (Wall(kind="dirichlet", value=1.0), False, "lu"),
     ],
@@ -59,5 +66,9 @@ def test_walls_and_clipping_choose_the_solve(wall: Wall, clip: bool, solver: str
     chosen = implicit_solve(
         grid, Boundary(top=wall), clip_negative=clip, c0=10.0, k=0.1, system=system
     )
-    expected = {"cosine": cosine_solve(grid, 10.0, 0.1), "lu": sparse_lu_solve(system)}[solver]
+    expected = {
+        "cholesky": banded_cholesky_solve(system),
+        "cosine": cosine_solve(grid, 10.0, 0.1),
+        "lu": sparse_lu_solve(system),
+    }[solver]
     assert np.array_equal(chosen(rhs), expected(rhs))

@@ -5,10 +5,11 @@ separable, ``W = W_y ⊗ W_x``, ``A = W_y ⊗ S_x + S_y ⊗ W_x``, and each axis
 ``(S, W)`` has the cosines ``cos(π m i / n)`` of the DCT-I as its generalised
 eigenvectors, with eigenvalues ``-4 n^2 sin^2(π m / 2n)``. Then
 ``phi = V_y [(V_y^T B V_x) / D] V_x^T``: four small dense products instead of a sparse
-triangular solve. Robin and Dirichlet walls keep the sparse LU factorisation, and so does
-a field clipped at zero: ``c0 W - k (A + R)`` is an M-matrix, so the LU's triangular sweeps
-add only terms of one sign and keep phi >= 0 exactly for inputs >= 0, where the cosine
-basis leaves round-off negatives (1e-17) that the clip would count as wasted neutraliser.
+triangular solve. A field clipped at zero needs a triangular solve instead:
+``c0 W - k A`` is an M-matrix, so the sweeps of its Cholesky factors add only terms of one
+sign and keep phi >= 0 exactly for inputs >= 0, where the cosine basis leaves round-off
+negatives (1e-17) that the clip would count as wasted neutraliser. With zero-flux walls the
+factor is banded (LAPACK ``pbtrs``); Robin and Dirichlet walls keep the sparse LU.
 """
 
 from __future__ import annotations
@@ -19,8 +20,11 @@ from types import MappingProxyType
 import numpy as np
 import numpy.typing as npt
 import scipy.sparse as sp
+from scipy.linalg import cholesky_banded
+from scipy.linalg.lapack import dpbtrs
 from scipy.sparse.linalg import splu
 
+from fodiff_core.errors import FodiffError
 from fodiff_core.pde.boundary import Boundary
 from fodiff_core.pde.grid import Grid
 
@@ -56,6 +60,26 @@ def cosine_solve(grid: Grid, c0: float, k: float) -> LinearSolve:
     return solve
 
 
+def banded_cholesky_solve(system: sp.spmatrix) -> LinearSolve:
+    """Factorise the symmetric positive definite ``system`` as a band; solve by ``dpbtrs``."""
+    matrix = sp.csr_matrix(system)
+    rows, columns = matrix.nonzero()
+    width = int(np.max(np.abs(rows - columns)))
+    band = np.zeros((width + 1, matrix.shape[0]))
+    for offset in range(width + 1):  # upper form: band[width - d, j] = system[j - d, j]
+        band[width - offset, offset:] = matrix.diagonal(offset)
+    factor = cholesky_banded(band)
+
+    def solve(rhs: FloatArray) -> FloatArray:
+        result, info = dpbtrs(factor, rhs)
+        if info:
+            raise FodiffError(f"LAPACK dpbtrs failed with info = {info}")
+        solution: FloatArray = result
+        return solution
+
+    return solve
+
+
 def sparse_lu_solve(system: sp.spmatrix) -> LinearSolve:
     """Factorise ``system`` once (any walls); the solve is two sparse triangular sweeps."""
     # the symmetric pattern suits the minimum-degree ordering of A^T + A
@@ -63,20 +87,20 @@ def sparse_lu_solve(system: sp.spmatrix) -> LinearSolve:
     return solve
 
 
-def _cosine_applies(boundary: Boundary, clip_negative: bool) -> bool:
+def _solver_kind(boundary: Boundary, clip_negative: bool) -> str:
     walls = (boundary.left, boundary.right, boundary.bottom, boundary.top)
-    zero_flux = all(wall.kind == "neumann" and wall.p2 == 0.0 for wall in walls)
-    return zero_flux and not clip_negative
+    if not all(wall.kind == "neumann" and wall.p2 == 0.0 for wall in walls):
+        return "sparse_lu"
+    return "banded_cholesky" if clip_negative else "cosine"
 
 
-# (grid, c0, k, system) -> solve; keyed by whether the cosine solve applies
-_SOLVERS: Mapping[bool, Callable[[Grid, float, float, sp.spmatrix], LinearSolve]] = (
-    MappingProxyType(
-        {
-            True: lambda grid, c0, k, system: cosine_solve(grid, c0, k),
-            False: lambda grid, c0, k, system: sparse_lu_solve(system),
-        }
-    )
+# (grid, c0, k, system) -> solve, by the kind _solver_kind picks
+_SOLVERS: Mapping[str, Callable[[Grid, float, float, sp.spmatrix], LinearSolve]] = MappingProxyType(
+    {
+        "banded_cholesky": lambda grid, c0, k, system: banded_cholesky_solve(system),
+        "cosine": lambda grid, c0, k, system: cosine_solve(grid, c0, k),
+        "sparse_lu": lambda grid, c0, k, system: sparse_lu_solve(system),
+    }
 )
 
 
@@ -93,10 +117,11 @@ def implicit_solve(
 
     Args:
         grid: The grid.
-        boundary: The walls; all zero-flux (and no clip) selects the cosine solve.
-        clip_negative: Whether the field is clipped at 0 (the LU keeps the sign exactly).
+        boundary: The walls; all zero-flux selects the cosine or the banded solve.
+        clip_negative: Whether the field is clipped at 0 (a triangular solve keeps the
+            sign exactly: banded Cholesky rather than the cosine basis).
         c0: The L1 weight of the newest sample.
         k: The diffusion coefficient.
         system: The same operator, assembled on the free nodes (used by the sparse LU).
     """
-    return _SOLVERS[_cosine_applies(boundary, clip_negative)](grid, c0, k, system)
+    return _SOLVERS[_solver_kind(boundary, clip_negative)](grid, c0, k, system)
