@@ -88,3 +88,15 @@ def test_soe_arrays_give_the_elementwise_scalar_results_exactly(build) -> None:
     field, scalar = build((31, 31)), build(())
     for sample in series:
         assert scalar.update(sample[30, 2]) == field.update(sample)[30, 2]
+
+
+def test_soe_states_of_a_dying_signal_hold_no_subnormal_values() -> None:
+    # a node clipped to zero for good: its SOE states decay through the subnormal range,
+    # where arithmetic is many times slower, unless flushed
+    operator = CaputoL1(0.7, 0.004, 1.0, (4,), SOEHistory(1e-9, t_max=1e4))
+    tiny = np.finfo(np.float64).tiny
+    for k in range(6000):
+        operator.update(np.arange(4.0) if k < 10 else np.zeros(4))
+    rows = operator._convolution._rows
+    assert not np.any((rows != 0.0) & (np.abs(rows) < tiny))
+    assert np.any(rows != 0.0)  # the flush keeps what is still representable

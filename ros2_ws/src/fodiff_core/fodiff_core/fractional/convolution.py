@@ -23,6 +23,7 @@ from .weights import ConvolutionWeights
 
 FloatArray = NDArray[np.float64]
 _INITIAL_CAPACITY = 64
+_FLUSH_EVERY = 64  # pushes between two flushes of the SOE states' subnormal-bound values
 
 
 def _flat_width(shape: tuple[int, ...]) -> tuple[int, int]:
@@ -79,6 +80,11 @@ class SOEConvolution:
 
     One buffer holds the exponential states ``U_l`` (first rows) and the exact window
     ``x_{n-local+2} .. x_n`` (last rows), so ``history()`` is one weighted sum over its rows.
+
+    A state that decays (a field that dies out, a node clipped to zero) passes through the
+    subnormal range, where the CPU's arithmetic is 3-12 times slower: every
+    ``_FLUSH_EVERY`` pushes, values so small that their product with a ratio or weight
+    would be subnormal (below ``tiny / min factor``, about 1e-295) are set to 0.
     """
 
     def __init__(
@@ -101,6 +107,9 @@ class SOEConvolution:
         self._t_max = mode.t_max
         self._count = 0
         self._cached: FloatArray | None = None
+        factors = np.abs(np.concatenate([self._weights, tail.ratios]))
+        smallest = float(np.min(factors[factors > 0.0], initial=1.0))
+        self._flush_below = np.finfo(np.float64).tiny / min(smallest, 1.0)
 
     def history(self) -> FloatArray:
         """Exact near lags plus ``Σ_l c_l U_l``."""
@@ -129,6 +138,8 @@ class SOEConvolution:
         self._states += leaving
         self._count += 1
         self._cached = None
+        if self._count % _FLUSH_EVERY == 0:
+            np.copyto(rows, 0.0, where=np.abs(rows) < self._flush_below)
 
 
 @singledispatch
