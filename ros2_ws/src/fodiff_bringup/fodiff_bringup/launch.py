@@ -16,7 +16,6 @@ import tempfile
 import time
 from collections import Counter
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -28,7 +27,6 @@ import fodiff_ros
 import rclpy
 from fodiff_actuator import actuator_node
 from fodiff_coordinator import coordinator_node
-from fodiff_core.driver import RunResult
 from fodiff_core.scenario import Scenario, scenario_yaml
 from fodiff_core.system import FieldSnapshot
 from fodiff_field import field_node
@@ -48,6 +46,7 @@ from fodiff_bringup.foxglove_server import LiveServer
 from fodiff_bringup.graph import build_nodes
 from fodiff_bringup.live_view import LiveViewNode
 from fodiff_bringup.monitor import MonitorNode
+from fodiff_bringup.outcome import Outcome
 from fodiff_bringup.recorder import RecorderNode
 
 Progress = Callable[[FieldSnapshot], None]
@@ -60,22 +59,6 @@ OVER_CHECK_PERIOD = 0.05
 STOP_GRACE = 10.0
 # Wall seconds the monitor may still receive messages once every node process has ended.
 MONITOR_GRACE = 5.0
-
-
-@dataclass
-class Outcome:
-    """How a run on the graph ended."""
-
-    result: RunResult
-    complete: bool  # every step of the scenario was recorded
-    failures: list[str] = field(default_factory=list)  # one line per node that failed
-    wall_seconds: float = 0.0
-    rejected: dict[str, int] = field(default_factory=dict)  # node -> malformed messages
-
-    @property
-    def exit_code(self) -> int:
-        """0 when every node succeeded and the run is complete."""
-        return 0 if self.complete and not self.failures else 1
 
 
 # The packages a node process imports: it must import them from where this process does.

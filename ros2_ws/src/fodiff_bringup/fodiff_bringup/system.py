@@ -10,7 +10,7 @@ import argparse
 import dataclasses
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import TextIO
 
@@ -21,11 +21,9 @@ from fodiff_core.scenario import PRESETS, Scenario, load_scenario
 from fodiff_core.system import FieldSnapshot, check_sources_in_square
 from fodiff_ros.errors import TuningError
 from fodiff_ros.tuning import Tuning
-from rclpy.executors import ExternalShutdownException
 
 from fodiff_bringup.foxglove_server import LiveServer, ServeError, add_serve_options, serve_options
-from fodiff_bringup.launch import Outcome, run_in_process, run_processes
-from fodiff_bringup.live_view import served_topics
+from fodiff_bringup.outcome import Outcome
 
 
 def scenario_from_options(options: argparse.Namespace) -> Scenario:
@@ -134,6 +132,54 @@ def parser() -> argparse.ArgumentParser:
     return result
 
 
+def run_on_graph(
+    options: argparse.Namespace,
+    scenario: Scenario,
+    progress: ProgressLine,
+    tuning: Tuning | None,
+    live: LiveServer | None,
+) -> Outcome:
+    """Run on the ROS graph, one process or one per node, with ``tuning``, serving it on
+    ``live``; Ctrl-C raises KeyboardInterrupt.
+
+    rclpy and the launcher are imported here, so a headless run never loads them.
+    """
+    from rclpy.executors import ExternalShutdownException  # noqa: PLC0415
+
+    from fodiff_bringup.launch import run_in_process, run_processes  # noqa: PLC0415
+
+    node_options = {"lockstep.timeout": options.timeout, "realtime_factor": options.realtime_factor}
+    try:
+        if options.processes:
+            return run_processes(
+                scenario,
+                bag=options.bag,
+                progress=progress,
+                ros_arguments=["-p", f"lockstep.timeout:={options.timeout!r}"],
+                field_arguments=["-p", f"realtime_factor:={options.realtime_factor!r}"],
+                metrics_only=True,
+                tuning=tuning,
+                live=live,
+            )
+        return run_in_process(
+            scenario,
+            bag=options.bag,
+            node_options=node_options,
+            progress=progress,
+            metrics_only=True,
+            live=live,
+        )
+    except ExternalShutdownException:  # Ctrl-C: rclpy may raise this instead
+        raise KeyboardInterrupt from None
+
+
+def _served_topics(scenario: Scenario) -> Iterator[tuple[str, str]]:
+    """The topics a live view of ``scenario`` serves (imports rclpy: graph layouts only)."""
+    from fodiff_bringup.live_view import served_topics  # noqa: PLC0415
+
+    return served_topics(scenario.robots.count)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line ``argv``; return the exit code."""
     options = parser().parse_args(argv)
@@ -157,7 +203,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     serve = serve_options(options)
     try:
-        live = None if serve is None else LiveServer(serve, served_topics(scenario.robots.count))
+        live = None if serve is None else LiveServer(serve, _served_topics(scenario))
     except ServeError as err:
         print(f"run_system: {err}", file=sys.stderr)
         return 2
@@ -186,31 +232,12 @@ def _run(
         f"{'on' if scenario.control.enabled else 'off'}, {scenario.n_steps} steps, {layout}",
         file=sys.stderr,
     )
-    node_options = {"lockstep.timeout": options.timeout, "realtime_factor": options.realtime_factor}
     try:
         if options.headless:
             outcome = Outcome(driver.run(scenario, progress=progress.headless), True)
-        elif options.processes:
-            outcome = run_processes(
-                scenario,
-                bag=options.bag,
-                progress=progress,
-                ros_arguments=["-p", f"lockstep.timeout:={options.timeout!r}"],
-                field_arguments=["-p", f"realtime_factor:={options.realtime_factor!r}"],
-                metrics_only=True,
-                tuning=tuning,
-                live=live,
-            )
         else:
-            outcome = run_in_process(
-                scenario,
-                bag=options.bag,
-                node_options=node_options,
-                progress=progress,
-                metrics_only=True,
-                live=live,
-            )
-    except (KeyboardInterrupt, ExternalShutdownException):  # Ctrl-C: rclpy may raise either
+            outcome = run_on_graph(options, scenario, progress, tuning, live)
+    except KeyboardInterrupt:
         print("\nrun_system: interrupted; every node stopped, the bag is closed", file=sys.stderr)
         return 130
     for failure in outcome.failures:

@@ -71,7 +71,7 @@ class CaputoL1:
 
     @property
     def value(self) -> FloatArray:
-        """The last value returned by ``update`` (zeros before)."""
+        """The last value returned by ``update`` (zeros before; ``commit`` forms none)."""
         return self._value.copy()
 
     def memory(self) -> FloatArray:
@@ -96,8 +96,19 @@ class CaputoL1:
             self._value = np.zeros(self._shape)
         else:
             # eq. (1) on e^{λt} f (the tempered derivative of eq. 10), L1 scheme
-            self._value = self.c0 * value - self.memory()
+            self._value = np.asarray(self.c0 * value - self.memory())
+        self.commit(value)
+        return self._value.copy()
+
+    def commit(self, value: FloatArray) -> None:
+        """Commit ``f_{n+1}`` without forming ``D f(t_{n+1})``, for a checked sample.
+
+        For the implicit field step, which needs only ``memory()`` and whose inputs are
+        checked where they enter: the sample is float64, finite, of the operator's shape,
+        and kept (the caller must not change it afterwards). ``value`` still holds the last
+        ``update``'s result.
+        """
+        if self._last is not None:
             self._convolution.push(value - self._decay * self._last)
         self._last = value
         self._step += 1
-        return self._value.copy()

@@ -23,6 +23,7 @@ from .weights import ConvolutionWeights
 
 FloatArray = NDArray[np.float64]
 _INITIAL_CAPACITY = 64
+_FLUSH_EVERY = 64  # pushes between two flushes of the SOE states' subnormal-bound values
 
 
 def _flat_width(shape: tuple[int, ...]) -> tuple[int, int]:
@@ -75,7 +76,16 @@ class ExactConvolution:
 
 
 class SOEConvolution:
-    """Exact for lags below ``weights.local``, one recursive state per exponential above."""
+    """Exact for lags below ``weights.local``, one recursive state per exponential above.
+
+    One buffer holds the exponential states ``U_l`` (first rows) and the exact window
+    ``x_{n-local+2} .. x_n`` (last rows), so ``history()`` is one weighted sum over its rows.
+
+    A state that decays (a field that dies out, a node clipped to zero) passes through the
+    subnormal range, where the CPU's arithmetic is 3-12 times slower: every
+    ``_FLUSH_EVERY`` pushes, values so small that their product with a ratio or weight
+    would be subnormal (below ``tiny / min factor``, about 1e-295) are set to 0.
+    """
 
     def __init__(
         self, weights: ConvolutionWeights, shape: tuple[int, ...], mode: SOEHistory
@@ -85,16 +95,21 @@ class SOEConvolution:
         local = weights.local
         self._shape = shape
         self._size, width = _flat_width(shape)
-        self._near = weights.exact(local)[1:][::-1]      # W_{local-1} .. W_1
-        self._recent = np.zeros((local - 1, width))      # x_{n-local+2} .. x_n
-        self._coefficients = tail.coefficients
+        terms = tail.ratios.size
+        self._terms = terms
+        # Σ_l c_l U_l then W_{local-1} .. W_1 against the window
+        self._weights = np.concatenate([tail.coefficients, weights.exact(local)[1:][::-1]])
+        self._rows = np.zeros((terms + local - 1, width))
+        self._states = self._rows[:terms]
         self._ratios = tail.ratios[:, np.newaxis]
-        self._states = np.zeros((tail.ratios.size, width))
         self._incoming = np.zeros(width)
         self._max_lag = tail.max_lag
         self._t_max = mode.t_max
         self._count = 0
         self._cached: FloatArray | None = None
+        factors = np.abs(np.concatenate([self._weights, tail.ratios]))
+        smallest = float(np.min(factors[factors > 0.0], initial=1.0))
+        self._flush_below = np.finfo(np.float64).tiny / min(smallest, 1.0)
 
     def history(self) -> FloatArray:
         """Exact near lags plus ``Σ_l c_l U_l``."""
@@ -104,25 +119,27 @@ class SOEConvolution:
                     f"SOEHistory.t_max = {self._t_max!r} is too short: the run needs lag "
                     f"{self._count} > {self._max_lag}; raise t_max"
                 )
-            far = np.einsum("l,lj->j", self._coefficients, self._states)
-            near = np.einsum("l,lj->j", self._near, self._recent)
-            self._cached = (far + near)[: self._size].reshape(self._shape)
+            total = np.einsum("l,lj->j", self._weights, self._rows)
+            self._cached = total[: self._size].reshape(self._shape)
         return self._cached
 
     def push(self, sample: FloatArray) -> None:
         """Shift the exact window; the sample leaving it enters every exponential state."""
-        flat = self._incoming
-        flat[: self._size] = sample.ravel()
-        if self._recent.shape[0]:
-            leaving = self._recent[0].copy()
-            self._recent[:-1] = self._recent[1:]
-            self._recent[-1] = flat
+        rows, terms, size = self._rows, self._terms, self._size
+        if rows.shape[0] > terms:
+            leaving = rows[terms].copy()
+            if rows.shape[0] > terms + 1:
+                rows[terms:-1] = rows[terms + 1 :]
+            rows[-1, :size] = sample.ravel()
         else:
-            leaving = flat
+            leaving = self._incoming
+            leaving[:size] = sample.ravel()
         self._states *= self._ratios
         self._states += leaving
         self._count += 1
         self._cached = None
+        if self._count % _FLUSH_EVERY == 0:
+            np.copyto(rows, 0.0, where=np.abs(rows) < self._flush_below)
 
 
 @singledispatch
