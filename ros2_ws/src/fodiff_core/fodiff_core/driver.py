@@ -20,7 +20,7 @@ import numpy.typing as npt
 from fodiff_core.errors import ParameterError, check_int, check_real
 from fodiff_core.scenario import Scenario, steps_in
 from fodiff_core.system import (
-    ActuatorStep,
+    ActuatorBatch,
     CoordinatorStep,
     CoverageSnapshot,
     FieldSnapshot,
@@ -224,24 +224,20 @@ def run(
         raise ParameterError(f"lost = {dict(loss)!r} loses every robot; keep at least one")
     field = FieldStep(scenario, n_steps)
     coordinator = CoordinatorStep(scenario)
-    actuators = [ActuatorStep(scenario, robot_id) for robot_id in range(count)]
-    robots = {actuator.robot_id: actuator.state() for actuator in actuators}  # ActuatorState(0)
+    actuators = ActuatorBatch(scenario)  # every robot's ActuatorStep, as arrays
+    robots = actuators.states()  # ActuatorState(0)
     recorder = SeriesRecorder(n_steps, count)
     for k in range(n_steps + 1):
-        live = [actuator for actuator in actuators if k < loss.get(actuator.robot_id, k + 1)]
-        states = [robots[actuator.robot_id] for actuator in live]
+        live = [robot_id for robot_id in range(count) if k < loss.get(robot_id, k + 1)]
         snapshot = field.state()  # 1. FieldState(k)
         coverage = coordinator.update(  # 2. CoverageState(k)
-            k, snapshot.sensors, {state.robot_id: state.position for state in states}
+            k, snapshot.sensors, {robot_id: robots[robot_id].position for robot_id in live}
         )
-        commands = []
-        for actuator in live:  # 3. SprayCommand(k), then ActuatorState(k+1)
-            cell = coverage.cell(actuator.robot_id)
-            commands.append(actuator.control(k, cell.centroid, cell.mass, cell.mean))
+        commands = actuators.control(k, coverage, live)  # 3. SprayCommand(k)
         recorder.record(snapshot, coverage, commands)
         if k == n_steps:
             break
-        robots.update({actuator.robot_id: actuator.advance() for actuator in live})
+        robots = actuators.advance()  # ActuatorState(k+1)
         field.advance(commands)  # 4. phi to t_{k+1}
         if progress is not None and (k + 1) % progress_every == 0:
             progress(k + 1, n_steps)

@@ -15,6 +15,7 @@ an impulse: it may change the velocity by more than ``dt h_acc``.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
@@ -26,12 +27,31 @@ from fodiff_core.control.checks import check_bound
 from fodiff_core.errors import check_choice
 
 
-def saturate(vector: np.ndarray, bound: float) -> np.ndarray:
-    """Return ``vector`` scaled down to Euclidean norm ``bound`` if it is longer."""
-    norm = float(np.hypot(vector[0], vector[1]))
-    if norm <= bound:
-        return vector
-    return vector * (bound / norm)
+def _overlong(vectors: np.ndarray, bound: float) -> tuple[np.ndarray, np.ndarray] | None:
+    """The rows of ``vectors`` (shape ``(..., 2)``) longer than ``bound``, and the factors
+    ``bound / norm`` that shorten them; None when no row is longer (always for ``inf``).
+
+    Row by row (``np.hypot`` and one division per row), so a row's result does not depend
+    on the other rows: a batch of robots gets the bits of each robot alone.
+    """
+    if bound == math.inf:
+        return None
+    norms = np.hypot(vectors[..., 0], vectors[..., 1])
+    long = ~(norms <= bound)
+    if not long.any():
+        return None
+    return long, (bound / norms[long])[..., np.newaxis]
+
+
+def saturate(vectors: np.ndarray, bound: float) -> np.ndarray:
+    """Return ``vectors`` (shape ``(..., 2)``) with rows longer than ``bound`` scaled to it."""
+    found = _overlong(vectors, bound)
+    if found is None:
+        return vectors
+    long, factors = found
+    result = vectors.copy()
+    result[long] = vectors[long] * factors
+    return result
 
 
 class DynamicsOrder(Protocol):
@@ -70,10 +90,15 @@ class FirstOrder:
     def requested_velocity(
         self, u: np.ndarray, velocity: np.ndarray, dt: float, h_acc: float
     ) -> np.ndarray:
-        """``u`` itself if within ``dt h_acc`` of ``velocity``, else a step that long towards it."""
+        """``u`` where within ``dt h_acc`` of ``velocity``, else a step that long towards it."""
         change = u - velocity
-        limited = saturate(change, dt * h_acc)
-        return u if limited is change else velocity + limited
+        found = _overlong(change, dt * h_acc)
+        if found is None:
+            return u
+        long, factors = found
+        result = u.copy()
+        result[long] = velocity[long] + change[long] * factors
+        return result
 
 
 ORDERS: Mapping[str, DynamicsOrder] = MappingProxyType(
@@ -109,14 +134,17 @@ class Dynamics:
 def integrate(
     dynamics: Dynamics, position: np.ndarray, velocity: np.ndarray, u: np.ndarray, dt: float
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Advance ``(position, velocity)`` by one step ``dt`` under input ``u``; return new copies."""
+    """Advance ``(position, velocity)`` by one step ``dt`` under input ``u``; return new copies.
+
+    The arrays are one robot's 2-vectors or ``(robots, 2)`` rows, one robot per row; every
+    operation is row by row, so each row gets the bits of that robot integrated alone.
+    """
     wanted = dynamics.law.requested_velocity(u, velocity, dt, dynamics.h_acc)
     new_velocity = np.array(saturate(wanted, dynamics.h_vel), dtype=np.float64)
     moved = position + dt * new_velocity
-    x, y = moved.tolist()
-    if 0.0 <= x <= 1.0 and 0.0 <= y <= 1.0:
-        # No wall touched, the usual case: two float tests instead of numpy's clip and masks,
-        # whose per-call cost outweighs their arithmetic here (NaN takes the clip path).
+    if moved.min() >= 0.0 and moved.max() <= 1.0:
+        # No wall touched, the usual case: two reductions instead of numpy's clip and masks
+        # (NaN takes the clip path).
         return moved, new_velocity
     new_position = np.clip(moved, 0.0, 1.0)
     outward = ((moved < 0.0) & (new_velocity < 0.0)) | ((moved > 1.0) & (new_velocity > 0.0))

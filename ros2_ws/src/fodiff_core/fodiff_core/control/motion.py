@@ -19,7 +19,7 @@ import numpy as np
 from fodiff_core.errors import check_choice, check_real
 from fodiff_core.fractional import ExactHistory, HistoryMode, IntegralSpec, make_integral
 
-FORMS: Mapping[str, Callable[[float], float]] = MappingProxyType(
+FORMS: Mapping[str, Callable[[np.ndarray], np.ndarray | float]] = MappingProxyType(
     {
         "mass": lambda mass: mass,  # eq. (23)
         "plain": lambda mass: 1.0,  # eq. (19)-(20)
@@ -64,26 +64,32 @@ class MotionGains:
 
 
 class MotionLaw:
-    """Streaming force of eq. (19)/(23) for one robot; one ``force`` call per control step."""
+    """Streaming forces of eq. (19)/(23) for ``robots`` robots; one ``force`` call a step.
 
-    def __init__(self, gains: MotionGains, dt: float) -> None:
+    Arrays carry one robot per row; the arithmetic is elementwise (the integral's too), so
+    each row gets the bits of that robot's law run alone.
+    """
+
+    def __init__(self, gains: MotionGains, dt: float, robots: int = 1) -> None:
         """Create the law; its integral's first sample is the first ``force`` call."""
         self.gains = gains
         self._scale = FORMS[gains.form]
-        self._integral = make_integral(gains.integral_spec, dt, shape=(2,))
+        self._integral = make_integral(gains.integral_spec, dt, shape=(robots, 2))
 
     @property
     def integral(self) -> np.ndarray:
-        """The last value of ``D^{-beta}(lbar - l)`` (zeros before the first sample)."""
+        """The last values of ``D^{-beta}(lbar - l)``, ``(robots, 2)`` (zeros before)."""
         return self._integral.value
 
-    def force(self, position: np.ndarray, centroid: np.ndarray, mass: float) -> np.ndarray:
-        """Push the error ``lbar - l`` at this step and return the force ``f``.
+    def force(self, positions: np.ndarray, centroids: np.ndarray, masses: np.ndarray) -> np.ndarray:
+        """Push the errors ``lbar - l`` at this step and return the forces ``f``.
 
-        The inputs are finite float64 2-vectors, as ``Robot.control`` checks them.
+        The inputs are finite float64 arrays, ``(robots, 2)``, ``(robots, 2)`` and
+        ``(robots,)``, as ``RobotBatch.control`` checks them.
         """
-        error = centroid - position
+        error = centroids - positions
         integral = self._integral.advance(error)
         gains = self.gains
-        force: np.ndarray = self._scale(mass) * (gains.hp * error + gains.hi * integral)
+        scale = self._scale(masses[:, np.newaxis])
+        force: np.ndarray = scale * (gains.hp * error + gains.hi * integral)
         return force  # eq. (19) / eq. (23)

@@ -54,41 +54,52 @@ class SprayGains:
 
 
 class SprayLaw:
-    """Streaming spray rate of eq. (26) for one robot; one ``rate`` call per control step."""
+    """Streaming spray rates of eq. (26) for ``robots`` robots; one ``rate`` call a step.
 
-    def __init__(self, gains: SprayGains, dt: float) -> None:
+    Arrays carry one robot per element; the arithmetic is elementwise (the integral's too),
+    so each element gets the bits of that robot's law run alone.
+    """
+
+    def __init__(self, gains: SprayGains, dt: float, robots: int = 1) -> None:
         """Create the law; its integral's first sample is the first ``rate`` call."""
         self.gains = gains
         self._dt = dt
-        self._integral = make_integral(gains.integral_spec, dt)
-        self._sprayed = 0.0
+        self._integral = make_integral(gains.integral_spec, dt, shape=(robots,))
+        self._sprayed = np.zeros(robots)
 
     @property
-    def integral(self) -> float:
-        """The last value of ``D^{-gamma} phibar`` (0 before the first sample)."""
-        return float(self._integral.value)
+    def integral(self) -> np.ndarray:
+        """The last values of ``D^{-gamma} phibar``, ``(robots,)`` (0 before the first)."""
+        return self._integral.value
 
     @property
-    def sprayed(self) -> float:
-        """Neutraliser spent so far (sum of ``|u_s| dt``)."""
-        return self._sprayed
+    def sprayed(self) -> np.ndarray:
+        """Neutraliser spent so far by each robot (sum of ``|u_s| dt``), a copy."""
+        return self._sprayed.copy()
 
     @property
-    def remaining(self) -> float:
-        """Neutraliser left (``inf`` for an unlimited robot)."""
-        return self.gains.capacity - self._sprayed
+    def remaining(self) -> np.ndarray:
+        """Neutraliser left to each robot (``inf`` for an unlimited robot)."""
+        remaining: np.ndarray = self.gains.capacity - self._sprayed
+        return remaining
 
-    def rate(self, mean: float) -> float:
-        """Push ``phibar`` at this step and return the spray rate ``u_s <= 0`` held over it.
+    def rate(self, means: np.ndarray) -> np.ndarray:
+        """Push ``phibar`` at this step and return the spray rates ``u_s <= 0`` held over it.
 
-        ``mean`` is a finite float, as ``Robot.control`` checks it.
+        ``means`` is a finite float64 ``(robots,)`` array, as ``RobotBatch.control`` checks.
         """
         gains = self.gains
-        integral = float(self._integral.advance(np.array(mean)))
-        rate = min(-gains.hpr * mean - gains.hir * integral, 0.0)  # eq. (26), neutralise only
+        integral = self._integral.advance(means)
+        raw = -gains.hpr * means - gains.hir * integral  # eq. (26)
+        rates = np.where(raw > 0.0, 0.0, raw)  # neutralise only (min(raw, 0), -0.0 kept)
+        spent = -rates * self._dt
         remaining = self.remaining
-        if -rate * self._dt < remaining:
-            self._sprayed += -rate * self._dt
-            return rate
-        self._sprayed = gains.capacity
-        return -remaining / self._dt if remaining > 0.0 else 0.0
+        within = spent < remaining
+        if within.all():
+            self._sprayed += spent
+            return rates
+        # The robots that would overspend spend exactly what remains, then spray 0.
+        cut = np.where(remaining > 0.0, -remaining / self._dt, 0.0)
+        self._sprayed = np.where(within, self._sprayed + spent, gains.capacity)
+        limited: np.ndarray = np.where(within, rates, cut)
+        return limited

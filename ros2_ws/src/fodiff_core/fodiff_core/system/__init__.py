@@ -5,7 +5,7 @@ per actuator node) exchange only the plain snapshots of ``snapshots``, which mir
 fodiff_msgs messages field for field.
 """
 
-from fodiff_core.system.actuator_step import ActuatorStep
+from fodiff_core.system.actuator_step import ActuatorBatch, ActuatorStep
 from fodiff_core.system.builders import (
     HISTORIES,
     SOURCES,
@@ -29,6 +29,7 @@ from fodiff_core.system.snapshots import (
 __all__ = [
     "HISTORIES",
     "SOURCES",
+    "ActuatorBatch",
     "ActuatorSnapshot",
     "ActuatorStep",
     "CellPolygons",

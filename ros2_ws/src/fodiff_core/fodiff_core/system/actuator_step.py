@@ -1,15 +1,20 @@
-"""ActuatorStep: one actuator node's state machine over its Robot (lockstep step 3)."""
+"""ActuatorStep: one actuator node's state machine over its Robot (lockstep step 3).
+
+ActuatorBatch: every robot's at once, as arrays (the headless driver's).
+"""
 
 from __future__ import annotations
+
+from collections.abc import Sequence
 
 import numpy as np
 import numpy.typing as npt
 
-from fodiff_core.control import Robot
+from fodiff_core.control import Robot, RobotBatch
 from fodiff_core.errors import StepOrderError, check_int
 from fodiff_core.scenario import Scenario
 from fodiff_core.system.builders import robot_params
-from fodiff_core.system.snapshots import ActuatorSnapshot, SprayCommandData
+from fodiff_core.system.snapshots import ActuatorSnapshot, CoverageSnapshot, SprayCommandData
 
 
 class ActuatorStep:
@@ -97,3 +102,102 @@ class ActuatorStep:
         self._motion = None
         self._step += 1
         return self.state()
+
+
+class ActuatorBatch:
+    """Every robot's ``ActuatorStep`` at once, stepped as arrays (the headless driver's).
+
+    One ``RobotBatch`` holds all robots; each robot's numbers are bit for bit those of its
+    own ``ActuatorStep`` (the ROS actuator node's), as the batch is elementwise across
+    robots. A robot missing from a step's ``live`` ids (lost) gets no command; its row
+    keeps being stepped on its own position as centroid, mass 1 and mean 0, and is not read.
+    """
+
+    def __init__(self, scenario: Scenario) -> None:
+        """Place every robot at its initial position from the scenario."""
+        self.scenario = scenario
+        self._enabled = scenario.control.enabled
+        self._robots = RobotBatch(
+            robot_params(scenario), scenario.field.dt, scenario.robots.positions()
+        )
+        self._step = 0
+        self._motion: np.ndarray | None = None
+
+    @property
+    def step(self) -> int:
+        """Current step k."""
+        return self._step
+
+    def states(self) -> dict[int, ActuatorSnapshot]:
+        """Every robot's ActuatorState(k), by robot id."""
+        robots = self._robots
+        positions = robots.positions.tolist()
+        velocities = robots.velocities.tolist()
+        sprayed = robots.sprayed.tolist()
+        return {
+            robot_id: ActuatorSnapshot(
+                step=self._step,
+                robot_id=robot_id,
+                position=(positions[robot_id][0], positions[robot_id][1]),
+                velocity=(velocities[robot_id][0], velocities[robot_id][1]),
+                sprayed=sprayed[robot_id],
+            )
+            for robot_id in range(robots.robots)
+        }
+
+    def control(
+        self, step: int, coverage: CoverageSnapshot, live: Sequence[int]
+    ) -> list[SprayCommandData]:
+        """Every live robot's ``ActuatorStep.control`` at ``t_k``, from its cell in ``coverage``.
+
+        Args:
+            step: k, from CoverageState(k).
+            coverage: CoverageState(k), holding a cell for each robot in ``live``.
+            live: The robots stepped (not lost), in the order of the commands returned.
+
+        Raises:
+            StepOrderError: ``step`` is not the robots' step, or control ran twice.
+        """
+        if step != self._step:
+            raise StepOrderError(f"coverage for step {step}; the robots are at step {self._step}")
+        if self._motion is not None:
+            raise StepOrderError(f"control called twice at step {step}")
+        robots = self._robots
+        positions = robots.positions
+        where = positions.tolist()
+        if self._enabled:
+            centroids = positions.copy()
+            masses = np.ones(robots.robots)
+            means = np.zeros(robots.robots)
+            for robot_id in live:
+                cell = coverage.cell(robot_id)
+                centroids[robot_id] = cell.centroid
+                masses[robot_id] = cell.mass
+                means[robot_id] = cell.mean
+            command = robots.control(robots.t, centroids, masses, means)
+            self._motion, rates = command.motion, command.spray_rates.tolist()
+        else:
+            self._motion, rates = np.zeros((robots.robots, 2)), [0.0] * robots.robots
+        return [
+            SprayCommandData(
+                step=step,
+                robot_id=robot_id,
+                position=(where[robot_id][0], where[robot_id][1]),
+                rate=rates[robot_id],
+            )
+            for robot_id in live
+        ]
+
+    def advance(self) -> dict[int, ActuatorSnapshot]:
+        """Integrate every robot to ``t_{k+1}``; return the ActuatorState(k+1) by robot id.
+
+        Raises:
+            StepOrderError: ``control`` was not called at this step.
+        """
+        if self._motion is None:
+            raise StepOrderError(f"advance at step {self._step} before control")
+        if self._enabled:
+            self._robots.move(self._motion)
+        self._motion = None
+        self._step += 1
+        return self.states()
