@@ -5,7 +5,8 @@ regular grid (``fodiff_core.scenario.swarm``). For each robot count and layout i
 wall time per step and its parts, timed around the step objects both layouts run:
 
 * coverage: ``CoordinatorStep.partition`` and ``cover``;
-* actuators: every ``ActuatorStep.control`` and ``advance``;
+* actuators: every ``ActuatorStep.control`` and ``advance`` (one process), the
+  ``ActuatorBatch``'s (headless: all robots as arrays);
 * field: ``FieldStep.state``, ``advance`` and ``settle``;
 * rest: everything else (in one process: the nodes, messages, the bus and the executor).
 
@@ -40,15 +41,15 @@ from fodiff_bringup.launch import run_in_process
 from fodiff_core import driver
 from fodiff_core.coverage import cell_polygons
 from fodiff_core.scenario import Scenario, preset, swarm
-from fodiff_core.system import ActuatorStep, CoordinatorStep, FieldStep
+from fodiff_core.system import ActuatorBatch, ActuatorStep, CoordinatorStep, FieldStep
 from fodiff_msgs.msg import CoverageState
 from fodiff_ros import convert, wire
 
 COUNTS = (4, 16, 64)
-PARTS = {
-    "coverage": (CoordinatorStep, ("partition", "cover")),
-    "actuators": (ActuatorStep, ("control", "advance")),
-    "field": (FieldStep, ("state", "advance", "settle")),
+PARTS: dict[str, tuple[tuple[type, ...], tuple[str, ...]]] = {
+    "coverage": ((CoordinatorStep,), ("partition", "cover")),
+    "actuators": ((ActuatorStep, ActuatorBatch), ("control", "advance")),
+    "field": ((FieldStep,), ("state", "advance", "settle")),
 }
 SWARM_TARGET = 3.0  # 64 robots / 4 robots, headless
 GRAPH_TARGET = 1.5  # one process / headless, 64 robots
@@ -79,11 +80,15 @@ class PartClock:
     def installed(self) -> Iterator[None]:
         """Time the step objects' methods while the block runs."""
         originals = [
-            (cls, name, getattr(cls, name)) for cls, names in PARTS.values() for name in names
+            (cls, name, getattr(cls, name))
+            for classes, names in PARTS.values()
+            for cls in classes
+            for name in names
         ]
-        for part, (cls, names) in PARTS.items():
-            for name in names:
-                setattr(cls, name, self.wrap(part, getattr(cls, name)))
+        for part, (classes, names) in PARTS.items():
+            for cls in classes:
+                for name in names:
+                    setattr(cls, name, self.wrap(part, getattr(cls, name)))
         try:
             yield
         finally:

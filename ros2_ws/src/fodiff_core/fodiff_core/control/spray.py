@@ -10,6 +10,7 @@ P control is ``h_ir = 0``.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -93,6 +94,9 @@ class SprayLaw:
         raw = -gains.hpr * means - gains.hir * integral  # eq. (26)
         rates = np.where(raw > 0.0, 0.0, raw)  # neutralise only (min(raw, 0), -0.0 kept)
         spent = -rates * self._dt
+        if gains.capacity == math.inf:  # unlimited: nothing to cut
+            self._sprayed += spent
+            return rates
         remaining = self.remaining
         within = spent < remaining
         if within.all():
