@@ -19,8 +19,13 @@ FieldState(0) to that of FieldState(n) (start-up printed apart). The layouts run
 interleaved ``--repeat`` times (the machine is shared: compare ratios). Targets (swarm issue):
 64 robots at most 3x the step of 4 robots headless; one process within 1.5x of headless at 64.
 
+With ``--against TREE`` it also prints the headless step's CPU time (``time.process_time``,
+which the machine's other jobs stretch far less than wall time) for this tree and for the
+fodiff_core of another source tree (e.g. a checkout of main), in subprocesses run
+alternately ``--repeat`` times, best of each.
+
 Run from the repository root, inside the environment (``source scripts/env.sh``):
-    python benchmarks/bench_swarm.py [--repeat N] [--duration S]
+    python benchmarks/bench_swarm.py [--repeat N] [--duration S] [--against TREE]
 """
 
 from __future__ import annotations
@@ -29,13 +34,18 @@ import argparse
 import contextlib
 import dataclasses
 import functools
+import json
 import os
 import statistics
+import subprocess
+import sys
 import time
 import timeit
 from collections.abc import Callable, Iterator
+from pathlib import Path
 from typing import Any
 
+import swarm_cpu
 from bench_system import StepClock
 from fodiff_bringup.launch import run_in_process
 from fodiff_core import driver
@@ -45,7 +55,7 @@ from fodiff_core.system import ActuatorBatch, ActuatorStep, CoordinatorStep, Fie
 from fodiff_msgs.msg import CoverageState
 from fodiff_ros import convert, wire
 
-COUNTS = (4, 16, 64)
+COUNTS = swarm_cpu.COUNTS
 PARTS: dict[str, tuple[tuple[type, ...], tuple[str, ...]]] = {
     "coverage": ((CoordinatorStep,), ("partition", "cover")),
     "actuators": ((ActuatorStep, ActuatorBatch), ("control", "advance")),
@@ -162,11 +172,39 @@ LAYOUTS: dict[str, Callable[[Scenario], Timing]] = {
 }
 
 
+def _headless_cpu_in(tree: Path | None, duration: float) -> dict[int, float]:
+    """``headless_cpu_ms`` in a subprocess, on the fodiff_core of ``tree`` (None: this one)."""
+    env = dict(os.environ)
+    if tree is not None:
+        core = str(tree / "ros2_ws" / "src" / "fodiff_core")
+        env["PYTHONPATH"] = os.pathsep.join([core, os.environ.get("PYTHONPATH", "")])
+    command = [sys.executable, str(Path(__file__).with_name("swarm_cpu.py")), str(duration)]
+    output = subprocess.run(command, check=True, env=env, capture_output=True, text=True).stdout
+    return {int(count): cost for count, cost in json.loads(output).items()}
+
+
+def compare_headless_cpu(tree: Path, repeat: int, duration: float) -> None:
+    """Print the headless CPU time per step of ``tree`` (before) and this tree (after)."""
+    runs: dict[str, list[dict[int, float]]] = {"before": [], "after": []}
+    for _ in range(repeat):
+        runs["before"].append(_headless_cpu_in(tree, duration))
+        runs["after"].append(_headless_cpu_in(None, duration))
+    best = {name: {c: min(r[c] for r in rows) for c in COUNTS} for name, rows in runs.items()}
+    print(f"headless CPU ms per step, best of {repeat}; before = {tree}")
+    print(f"{'robots':>6}  {'before':>8}  {'after':>8}  {'before/after':>12}")
+    for count in COUNTS:
+        before, after = best["before"][count], best["after"][count]
+        print(f"{count:>6}  {before:8.3f}  {after:8.3f}  {before / after:12.2f}")
+    for name, costs in best.items():
+        print(f"64 / 4 robots, {name}: {costs[64] / costs[4]:.2f} (target <= {SWARM_TARGET:g})")
+
+
 def main() -> None:
     """Run every robot count and layout, interleaved; print medians per step and the ratios."""
     options = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     options.add_argument("--repeat", type=int, default=1, help="runs of each (default 1)")
     options.add_argument("--duration", type=float, default=2.0, help="simulated s (default 2)")
+    options.add_argument("--against", type=Path, help="source tree measured as 'before'")
     arguments = options.parse_args()
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     os.environ["ROS_DOMAIN_ID"] = str(1 + os.getpid() % 9)  # as bench_system.py: not 0, 10+
@@ -212,6 +250,8 @@ def main() -> None:
     ):
         verdict = "met" if ratio <= target else "NOT met"
         print(f"target {label} <= {target:g}: {verdict} ({ratio:.2f})")
+    if arguments.against is not None:
+        compare_headless_cpu(arguments.against, arguments.repeat, arguments.duration)
 
 
 if __name__ == "__main__":
