@@ -15,9 +15,11 @@ several): its CDR size, the polygons, the coordinator's encoding, the decoding, 
 own-cell conversion and a full one (the monitor's, a bag reader's).
 
 Headless time is the whole ``driver.run``; in one process, from the monitor's receipt of
-FieldState(0) to that of FieldState(n) (start-up printed apart). The layouts run side by side,
-interleaved ``--repeat`` times (the machine is shared: compare ratios). Targets (swarm issue):
-64 robots at most 3x the step of 4 robots headless; one process within 1.5x of headless at 64.
+FieldState(0) to that of FieldState(n) (start-up printed apart). Each run is timed with the
+objects of the earlier runs frozen out of the garbage collector (``gc.freeze``). The layouts
+run side by side, interleaved ``--repeat`` times (the machine is shared: compare ratios).
+Targets (swarm issue): 64 robots at most 3x the step of 4 robots headless; one process
+within 1.5x of headless at 64.
 
 With ``--against TREE`` it also prints the headless step's CPU time (``time.process_time``,
 which the machine's other jobs stretch far less than wall time) for this tree and for the
@@ -34,6 +36,7 @@ import argparse
 import contextlib
 import dataclasses
 import functools
+import gc
 import json
 import os
 import statistics
@@ -115,9 +118,26 @@ class Timing:
     total: float
 
 
+@contextlib.contextmanager
+def earlier_objects_frozen() -> Iterator[None]:
+    """Keep the objects of earlier runs out of the garbage collector's scans while timing.
+
+    Each run leaves its objects (an in-process graph many) in this process; a 64-robot
+    headless step measured 2.4 ms with 3 million extra live objects instead of 1.1 ms,
+    all of it the collector's passes over them. ``gc.freeze`` times a run as a fresh
+    process would.
+    """
+    gc.collect()
+    gc.freeze()
+    try:
+        yield
+    finally:
+        gc.unfreeze()
+
+
 def headless(scenario: Scenario) -> Timing:
     clock = PartClock()
-    with clock.installed():
+    with earlier_objects_frozen(), clock.installed():
         start = time.perf_counter()
         driver.run(scenario)
         seconds = time.perf_counter() - start
@@ -126,7 +146,7 @@ def headless(scenario: Scenario) -> Timing:
 
 def one_process(scenario: Scenario) -> Timing:
     steps, clock = StepClock(scenario.n_steps), PartClock()
-    with clock.installed():
+    with earlier_objects_frozen(), clock.installed():
         start = time.perf_counter()
         outcome = run_in_process(scenario, progress=steps, wall_timeout=600.0, metrics_only=True)
         total = time.perf_counter() - start

@@ -42,8 +42,10 @@ def _params(law: str, order: str, form: str, bounded: bool, history: HistoryMode
 
 
 def _inputs(seed: int) -> tuple[np.ndarray, ...]:
-    """Random float64 inputs: start points (some on walls), centroids that pull some robots
-    through the walls, masses and means of both signs."""
+    """Random float64 inputs: starts (some on walls), centroids beyond them, masses, means.
+
+    The centroids pull some robots into the walls; the means have both signs.
+    """
     rng = np.random.default_rng(seed)
     starts = rng.uniform(0.0, 1.0, (ROBOTS, 2))
     starts[0] = (0.0, 1.0)

@@ -28,8 +28,9 @@ from fodiff_core.errors import check_choice
 
 
 def _overlong(vectors: np.ndarray, bound: float) -> tuple[np.ndarray, np.ndarray] | None:
-    """The rows of ``vectors`` (shape ``(..., 2)``) longer than ``bound``, and the factors
-    ``bound / norm`` that shorten them; None when no row is longer (always for ``inf``).
+    """The rows of ``vectors`` (``(..., 2)``) longer than ``bound`` and their ``bound / norm``.
+
+    None when no row is longer (always for ``inf``).
 
     Row by row (``np.hypot`` and one division per row), so a row's result does not depend
     on the other rows: a batch of robots gets the bits of each robot alone.
