@@ -1,0 +1,107 @@
+"""The sweep engine: the points not yet stored, run on a Dask cluster, stored as they finish.
+
+By default a :class:`distributed.LocalCluster` is started for the sweep, one single-threaded
+worker process per CPU this process may use; with a scheduler address the same sweep runs
+on an existing cluster (``dask scheduler`` and ``dask worker`` processes, each with fodiff
+importable). A failed point is reported with its parameters and the others go on.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from typing import TextIO
+
+from distributed import Client, LocalCluster, as_completed
+from tqdm import tqdm
+
+from fodiff_experiments.points import Point
+from fodiff_experiments.runner import run_point
+from fodiff_experiments.store import SweepStore
+
+CONNECT_TIMEOUT = 30.0
+"""Seconds to wait for an existing scheduler to answer."""
+
+
+def default_workers() -> int:
+    """One worker per CPU this process may run on."""
+    return len(os.sched_getaffinity(0))
+
+
+@contextmanager
+def open_client(workers: int | None = None, scheduler: str | None = None) -> Iterator[Client]:
+    """A Dask client: on the cluster at ``scheduler``, or on a LocalCluster of ``workers``.
+
+    The LocalCluster (default :func:`default_workers` processes, one thread each, no
+    dashboard) lives as long as the context.
+    """
+    if scheduler is not None:
+        with Client(scheduler, timeout=CONNECT_TIMEOUT) as client:
+            yield client
+        return
+    count = default_workers() if workers is None else workers
+    with (
+        LocalCluster(
+            n_workers=count,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=logging.ERROR,
+        ) as cluster,
+        Client(cluster) as client,
+    ):
+        yield client
+
+
+@dataclass
+class SweepOutcome:
+    """What a run of a sweep did: points run now, found done, and failed (with the reason)."""
+
+    ran: list[Point] = field(default_factory=list)
+    skipped: list[Point] = field(default_factory=list)
+    failures: list[tuple[Point, str]] = field(default_factory=list)
+
+
+def run_sweep(
+    points: Sequence[Point],
+    store: SweepStore,
+    client: Client,
+    *,
+    stream: TextIO | None = None,
+) -> SweepOutcome:
+    """Run the points of ``points`` not in ``store`` on ``client``; store each as it ends.
+
+    Args:
+        points: The sweep's points.
+        store: Where results are (and go).
+        client: The Dask client to run on.
+        stream: Where the progress bar and the failures are written (None: silent).
+    """
+    outcome = SweepOutcome(skipped=[point for point in points if store.done(point)])
+    todo = [point for point in points if not store.done(point)]
+    futures = client.map(run_point, todo, key=[f"fodiff-point-{p.key}" for p in todo])
+    pending = {future.key: point for future, point in zip(futures, todo, strict=True)}
+    with tqdm(
+        total=len(points),
+        initial=len(outcome.skipped),
+        unit="point",
+        file=stream,
+        disable=stream is None,
+        dynamic_ncols=True,
+    ) as bar:
+        for future in as_completed(futures):
+            point = pending.pop(future.key)
+            if future.status == "error":
+                error = future.exception()
+                reason = f"{type(error).__name__}: {error}"
+                outcome.failures.append((point, reason))
+                bar.write(f"sweep: point {point.label()} failed: {reason}", file=stream)
+            else:
+                store.write(future.result())
+                outcome.ran.append(point)
+            future.release()
+            bar.update()
+    return outcome

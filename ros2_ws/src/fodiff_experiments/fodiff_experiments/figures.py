@@ -1,0 +1,50 @@
+"""Figures in the style of the paper's sweep figures (Figs. 2, 4, 5, 7, 8, 9): matplotlib, Agg.
+
+One axis, the amount of pollutant against time, a curve per point labelled by its swept
+values; PNGs at a small dpi so they stay light in the repository.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib as mpl
+
+mpl.use("Agg")
+
+import matplotlib.pyplot as plt
+from matplotlib.figure import Figure
+
+from fodiff_experiments.runner import PointDocument
+
+DPI = 90
+_STYLES = ("-", "--", "-.", ":")
+
+
+def amount_figure(
+    curves: Sequence[tuple[str, PointDocument]], *, title: str = "", metric: str = "amount"
+) -> Figure:
+    """``metric`` (a sample column) against time, one labelled curve per document."""
+    figure, axes = plt.subplots(figsize=(6.0, 4.0))
+    for index, (label, document) in enumerate(curves):
+        t = [sample["t"] for sample in document["samples"]]
+        values = [float(sample[metric]) for sample in document["samples"]]  # type: ignore[literal-required]
+        axes.plot(t, values, _STYLES[(index // 10) % len(_STYLES)], label=label)
+    axes.set_xlabel("time (s)")
+    axes.set_ylabel("amount of pollutant" if metric == "amount" else metric)
+    if title:
+        axes.set_title(title)
+    axes.grid(visible=True, alpha=0.3)
+    axes.legend(fontsize="small")
+    figure.tight_layout()
+    return figure
+
+
+def save(figure: Figure, path: str | Path) -> Path:
+    """Write ``figure`` as PNG at :data:`DPI` and close it."""
+    target = Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(target, dpi=DPI)
+    plt.close(figure)
+    return target

@@ -1,0 +1,20 @@
+#!/usr/bin/env python3
+"""Sweep scenario parameters on Dask and write tables and a figure (see --help).
+
+    python3 scripts/sweep.py static --set spray.gamma=0.4:1.0:0.1 --out out/gamma
+"""
+
+from __future__ import annotations
+
+import sys
+
+import _bootstrap  # noqa: F401  (sets up if needed and re-executes inside the environment)
+from fodiff_experiments.sweep_cli import main as run
+
+
+def main() -> int:
+    return run(sys.argv[1:])
+
+
+if __name__ == "__main__":
+    sys.exit(main())
