@@ -15,6 +15,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import TextIO
 
+import dask
 from distributed import Client, LocalCluster, as_completed
 from tqdm import tqdm
 
@@ -36,7 +37,9 @@ def open_client(workers: int | None = None, scheduler: str | None = None) -> Ite
     """A Dask client: on the cluster at ``scheduler``, or on a LocalCluster of ``workers``.
 
     The LocalCluster (default :func:`default_workers` processes, one thread each, no
-    dashboard) lives as long as the context.
+    dashboard) lives as long as the context. Its workers are forked from this process, which
+    has imported the core already: with Dask's default (spawn) each worker imported numpy,
+    scipy, distributed and the core anew, 3-5 s of a sweep on two cores.
     """
     if scheduler is not None:
         with Client(scheduler, timeout=CONNECT_TIMEOUT) as client:
@@ -44,6 +47,7 @@ def open_client(workers: int | None = None, scheduler: str | None = None) -> Ite
         return
     count = default_workers() if workers is None else workers
     with (
+        dask.config.set({"distributed.worker.multiprocessing-method": "fork"}),
         LocalCluster(
             n_workers=count,
             threads_per_worker=1,
