@@ -51,7 +51,7 @@ def test_perturbations_change_one_thing_each() -> None:
     assert labels == [
         "alpha 0.6", "alpha 0.7", "alpha 0.8", "k x0.5", "k x1.0", "k x2.0",
         "lambda 0.5", "lambda 1.0", "lambda 2.0",
-        "source at (0.8, 0.2)", "source at (0.5, 0.5)", "source at (0.2, 0.8)",
+        "source at (0.8, 0.2)", "source at (0.5, 0.5)", "source at (0.25, 0.4)",
     ]
     assert perturbations(static)[5].changes == {"field.k": 0.02}
     centres = [p for p in perturbations(moving) if "centre" in p.label]

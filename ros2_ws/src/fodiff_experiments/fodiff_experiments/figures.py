@@ -23,14 +23,30 @@ _STYLES = ("-", "--", "-.", ":")
 
 
 def amount_figure(
-    curves: Sequence[tuple[str, PointDocument]], *, title: str = "", metric: str = "amount"
+    curves: Sequence[tuple[str, PointDocument]],
+    *,
+    title: str = "",
+    metric: str = "amount",
+    zoom: tuple[float, float] | None = (2.0, 4.0),
 ) -> Figure:
-    """``metric`` (a sample column) against time, one labelled curve per document."""
+    """``metric`` (a sample column) against time, one labelled curve per document.
+
+    ``zoom``: a time window shown again, enlarged, in an inset (where the curves of a
+    controlled sweep part); None for none.
+    """
     figure, axes = plt.subplots(figsize=(6.0, 4.0))
+    inset = None if zoom is None else axes.inset_axes((0.35, 0.45, 0.3, 0.45))
     for index, (label, document) in enumerate(curves):
         t = [sample["t"] for sample in document["samples"]]
         values = [float(sample[metric]) for sample in document["samples"]]  # type: ignore[literal-required]
-        axes.plot(t, values, _STYLES[(index // 10) % len(_STYLES)], label=label)
+        style = _STYLES[(index // 10) % len(_STYLES)]
+        axes.plot(t, values, style, label=label)
+        if inset is not None and zoom is not None:
+            window = [(a, b) for a, b in zip(t, values, strict=True) if zoom[0] <= a <= zoom[1]]
+            inset.plot(*zip(*window, strict=True), style, linewidth=1.0)
+    if inset is not None:
+        inset.tick_params(labelsize="x-small")
+        inset.grid(visible=True, alpha=0.3)
     axes.set_xlabel("time (s)")
     axes.set_ylabel("amount of pollutant" if metric == "amount" else metric)
     if title:

@@ -15,7 +15,8 @@ from fodiff_core.scenario import ParamValue, Scenario
 ALPHAS = (0.6, 0.7, 0.8)
 K_SCALES = (0.5, 1.0, 2.0)
 LAMBDAS = (0.5, 1.0, 2.0)
-STATIC_SOURCES = ((0.8, 0.2), (0.5, 0.5), (0.2, 0.8))
+# Not (0.2, 0.8): it is (0.8, 0.2) mirrored in x = y, like the robots' starts, so the same run.
+STATIC_SOURCES = ((0.8, 0.2), (0.5, 0.5), (0.25, 0.4))
 MOVING_CENTRES = ((0.5, 0.2), (0.5, 0.5), (0.3, 0.6))  # the circle stays in the square to 6 s
 
 
