@@ -25,9 +25,3 @@ def rank(measures: Mapping[float, float]) -> Ranking:
 def decreasing(measures: Sequence[float], *, slack: float = 0.0) -> bool:
     """Whether each measure is at most the one before, allowing ``slack`` relative."""
     return all(b <= a * (1 + slack) for a, b in itertools.pairwise(measures))
-
-
-def relative_to(measures: Mapping[float, float], reference: float) -> dict[float, float]:
-    """Each measure over the measure at ``reference`` (1 = as good)."""
-    base = measures[reference]
-    return {value: measure / base for value, measure in measures.items()}

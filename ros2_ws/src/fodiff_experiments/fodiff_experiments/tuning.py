@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -138,8 +138,3 @@ def tune(
         generations=int(found.nit),
         wall_seconds=wall,
     )
-
-
-def knob_values(problem: TuningProblem, parameters: Mapping[str, ParamValue]) -> list[float]:
-    """The knob vector of ``parameters`` (the inverse of :meth:`TuningProblem.changes`)."""
-    return [float(parameters[knob.key]) for knob in problem.knobs]  # type: ignore[arg-type]
