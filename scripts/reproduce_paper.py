@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Regenerate docs/results.md and its figures from nothing, and say how long it took.
 
-    python3 scripts/reproduce_paper.py [--budget 48] [--work out/reproduce]
+    python3 scripts/reproduce_paper.py [--budget 36] [--work out/reproduce]
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """``reproduce_paper``: run every experiment of docs/results.md on one Dask client and write it.
 
-    python scripts/reproduce_paper.py [--budget 48] [--work DIR]
+    python scripts/reproduce_paper.py [--budget 36] [--work DIR]
 
 Stages: the sweeps of :mod:`fodiff_experiments.experiments` (Tables 1-2, Figs. 2, 4-10, the
 free choices), the robot paths (Figs. 1, 3), four tunings (each scenario, integer and
@@ -178,8 +178,8 @@ def parser() -> argparse.ArgumentParser:
     result.add_argument("--work", type=Path,
                         help="keep the sweep points here and reuse them (default: a temporary "
                         "folder)")
-    result.add_argument("--budget", type=int, default=48,
-                        help="objective evaluations per tuning (default 48)")
+    result.add_argument("--budget", type=int, default=36,
+                        help="objective evaluations per tuning, at least 24 (default 36)")
     result.add_argument("--seed", type=int, default=1, help="seed of the tunings (default 1)")
     cluster = result.add_mutually_exclusive_group()
     cluster.add_argument("--workers", type=int, help="local Dask workers (default: one per CPU)")

@@ -10,7 +10,16 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from fodiff_experiments.claims import decreasing, rank
-from fodiff_experiments.experiments import ALL, BETA, CHOICES, GAMMA, HIR, TABLES, Experiment
+from fodiff_experiments.experiments import (
+    ALL,
+    BETA,
+    CHOICES,
+    GAMMA,
+    GAMMA_STRONG,
+    HIR,
+    TABLES,
+    Experiment,
+)
 from fodiff_experiments.figures import amount_figure, save
 from fodiff_experiments.paper import (
     BEST_BETA,
@@ -130,17 +139,40 @@ def _order_claim(reproduction: Reproduction, experiments: Sequence[Experiment],
         paper_range = [
             (v, d) for v, d in items if STABLE_FROM - 1e-9 <= _number(v) <= top + 1e-9
         ]
-        best = rank(_measure(paper_range, "amount_integral")).best
+        integrals = _measure(paper_range, "amount_integral")
+        best = rank(integrals).best
         best3 = rank(_measure(paper_range, "amount_3s")).best
+        spread = 100 * (max(integrals.values()) - min(integrals.values())) / min(
+            integrals.values())
         holds = math.isclose(best, claimed[experiment.scenario])
         lines += [
             f"- **{experiment.scenario}**: the paper says {claimed[experiment.scenario]:g}. "
             f"Over the paper's range, the integral of the amount from t_on to T is lowest at "
             f"{symbol} = {best:g}, the amount at 3 s at {best3:g}: "
-            f"**{'holds' if holds else 'does not hold'}**.",
+            f"**{'holds' if holds else 'does not hold'}**; the integral varies by "
+            f"{spread:.1f}% over that range.",
             f"  - integral, every value: {_ranking_line(items, 'amount_integral')}",
             f"  - amount at 3 s: {_ranking_line(items, 'amount_3s')}",
             f"  - command: `{experiment.command()}`",
+        ]
+    return [*lines, ""]
+
+
+def _strong_gamma(reproduction: Reproduction) -> list[str]:
+    lines = [
+        "### Does the best gamma depend on the free choices?",
+        "",
+        "The size of the spray law's input is a free choice (the paper does not say in which "
+        "unit phibar enters eq. 26). With the spray gains three times the paper's, our "
+        "Table 1 comes near the paper's (see the design notes); the same gamma sweep then:",
+        "",
+    ]
+    for experiment in GAMMA_STRONG:
+        items = reproduction.sweeps[experiment.name]
+        lines += [
+            f"- **{experiment.scenario}**, {', '.join(experiment.fixed)}: integral "
+            f"{_ranking_line(items, 'amount_integral')}; amount at 3 s "
+            f"{_ranking_line(items, 'amount_3s')}. Command: `{experiment.command()}`",
         ]
     return [*lines, ""]
 
@@ -296,7 +328,54 @@ def _verdict(reproduction: Reproduction) -> list[str]:
             f"(fractional) and {max(v for _, v in io.robustness) / io.result.objective:.2f} "
             "(integer)."
         )
+    lines += ["", *_why(reproduction)]
     return [*lines, ""]
+
+
+def _why(reproduction: Reproduction) -> list[str]:
+    """The mechanism behind the tuned orders, with the numbers that support it."""
+    fractional = [t for t in reproduction.tuned if t.orders == "fractional"]
+    integer = [t for t in reproduction.tuned if t.orders == "integer"]
+    orders = {t.scenario: _number(t.result.parameters["spray.gamma"]) for t in fractional}
+    early = ", ".join(
+        f"{name} gamma = {g:.2f}: {0.5**g / math.gamma(1 + g):.2f}" for name, g in orders.items()
+    )
+    bounds = {knob.key: knob.high for knob in GAINS}
+    top = ", ".join(
+        f"{t.scenario} hpr {_number(t.result.parameters['spray.hpr']) / bounds['spray.hpr']:.0%}"
+        f" and hir {_number(t.result.parameters['spray.hir']) / bounds['spray.hir']:.0%}"
+        for t in integer
+    )
+    unlimited = ", ".join(
+        f"{e.scenario} {rank(_measure(reproduction.sweeps[e.name], 'amount_integral')).best:g}"
+        for e in GAMMA
+    )
+    gaps = [
+        100 * abs(i.result.objective - f.result.objective) / i.result.objective
+        for i, f in zip(integer, fractional, strict=True)
+    ]
+    wins = sum(f.result.objective < i.result.objective
+               for i, f in zip(integer, fractional, strict=True))
+    verdict = {
+        len(fractional): "the fractional orders help a little under a budget",
+        0: "the fractional orders do not help under a budget",
+    }.get(wins, "neither order wins in both scenarios")
+    return [
+        "Why, as far as these numbers tell. Under a fixed neutraliser budget the question is "
+        "when to spend it. The Riemann-Liouville integral of order gamma of a constant input "
+        "c grows as c tau^gamma / Gamma(1 + gamma) after the control starts: for tau < 1 s "
+        "a lower order gives the larger integral, so the robots spray hard right after t_on, "
+        "when the pollutant is largest. Half a second after t_on the integral of a unit "
+        f"input is 0.50 for gamma = 1 against {early} for the tuned fractional orders. The "
+        "integer-order controller has only its gains for that (its tuned spray gains are at "
+        f"{top} of their upper bounds). The difference between the two optima, "
+        f"{', '.join(f'{g:.1f}%' for g in gaps)}, is of the size a longer search could "
+        f"change (each tuning saw {reproduction.tuned[0].result.evaluations} evaluations), "
+        f"so it says {verdict}, not by how much at the true optima. Without a budget (the "
+        "sweeps of Figs. 5, 9, capacity unlimited) "
+        f"the best gamma of the paper's gains is {unlimited}: there the order matters less "
+        "than the gains and the free choices.",
+    ]
 
 
 def write_results(reproduction: Reproduction, docs: Path, *, argv: Sequence[str]) -> Path:
@@ -334,6 +413,7 @@ def write_results(reproduction: Reproduction, docs: Path, *, argv: Sequence[str]
         *_order_claim(reproduction, BETA, BEST_BETA, "2, 7", "beta"),
         *_hir_claim(reproduction),
         *_order_claim(reproduction, GAMMA, BEST_GAMMA, "5, 9", "gamma"),
+        *_strong_gamma(reproduction),
         *_below_claim(reproduction),
         *_choices(reproduction),
         *_tuning(reproduction),
