@@ -15,6 +15,7 @@ import sys
 import tempfile
 import time
 from collections.abc import Sequence
+from typing import NamedTuple
 
 from fodiff_core.scenario import preset
 from fodiff_experiments.engine import default_workers, open_client, run_sweep
@@ -24,24 +25,35 @@ from fodiff_experiments.specs import grid, parse_axis
 from fodiff_experiments.store import SweepStore
 
 
-def one_by_one(points: Sequence[Point]) -> tuple[float, list[PointDocument]]:
-    """Seconds to run the points one after another here, and their documents."""
-    start = time.perf_counter()
+class Timing(NamedTuple):
+    """Wall seconds, CPU seconds of the processes that ran the points, the documents."""
+
+    wall: float
+    cpu: float
+    documents: list[PointDocument]
+
+
+def one_by_one(points: Sequence[Point]) -> Timing:
+    """The points run one after another in this process."""
+    start, cpu = time.perf_counter(), time.process_time()
     documents = [run_point(point) for point in points]
-    return time.perf_counter() - start, documents
+    return Timing(time.perf_counter() - start, time.process_time() - cpu, documents)
 
 
-def swept(points: Sequence[Point], workers: int) -> tuple[float, list[PointDocument]]:
-    """Seconds for the sweep on a new LocalCluster (start and stop included), and documents."""
+def swept(points: Sequence[Point], workers: int) -> Timing:
+    """The sweep on a new LocalCluster (start and stop in the wall time; CPU: the workers')."""
     with tempfile.TemporaryDirectory() as folder:
         store = SweepStore(folder)
         start = time.perf_counter()
         with open_client(workers) as client:
+            before = client.run(time.process_time)
             outcome = run_sweep(points, store, client)
+            after = client.run(time.process_time)
         seconds = time.perf_counter() - start
         if outcome.failures:
             raise RuntimeError(f"points failed: {outcome.failures}")
-        return seconds, [store.read(point) for point in points]
+        cpu = sum(after[worker] - before[worker] for worker in after)
+        return Timing(seconds, cpu, [store.read(point) for point in points])
 
 
 def main() -> None:
@@ -50,18 +62,21 @@ def main() -> None:
     workers = int(sys.argv[2]) if len(sys.argv) > 2 else default_workers()
     axes = [parse_axis("spray.gamma=0.3:1.0:0.1"), parse_axis("spray.hir=10,15")]
     points = make_points(base_scenario(preset("static"), duration=duration), grid(axes))
-    serial_a, reference = one_by_one(points)
-    sweep_a, first = swept(points, workers)
-    sweep_b, second = swept(points, workers)
-    serial_b, _ = one_by_one(points)
-    serial = statistics.mean([serial_a, serial_b])
-    sweep = statistics.mean([sweep_a, sweep_b])
-    same = first == reference and second == reference
+    runs = {"serial a": one_by_one(points)}
+    runs["sweep a"] = swept(points, workers)
+    runs["sweep b"] = swept(points, workers)
+    runs["serial b"] = one_by_one(points)
+    same = all(timing.documents == runs["serial a"].documents for timing in runs.values())
     print(f"{len(points)} points, {duration} s each, {workers} workers; results equal: {same}")
-    print(f"one after another in one process: {serial:6.2f} s ({serial_a:.2f}, {serial_b:.2f}; "
-          f"{serial / len(points):.2f} s a point)")
-    print(f"sweep on the local Dask cluster:  {sweep:6.2f} s ({sweep_a:.2f}, {sweep_b:.2f}; "
-          f"cluster start and stop included)")
+    for name, label in (("serial", "one after another in one process"),
+                        ("sweep", "sweep on the local Dask cluster")):
+        pair = [runs[f"{name} a"], runs[f"{name} b"]]
+        wall = statistics.mean(t.wall for t in pair)
+        cpu = statistics.mean(t.cpu for t in pair)
+        print(f"{label + ':':<34} {wall:6.2f} s wall ({pair[0].wall:.2f}, {pair[1].wall:.2f}), "
+              f"{cpu:6.2f} s CPU, {cpu / wall:.2f} CPUs busy on average")
+    serial = statistics.mean([runs["serial a"].wall, runs["serial b"].wall])
+    sweep = statistics.mean([runs["sweep a"].wall, runs["sweep b"].wall])
     print(f"speed-up: {serial / sweep:.2f}x")
 
 
