@@ -17,6 +17,7 @@ from typing import TextIO
 
 import dask
 from distributed import Client, LocalCluster, as_completed
+from distributed.utils import get_mp_context
 from tqdm import tqdm
 
 from fodiff_experiments.points import Point
@@ -25,6 +26,8 @@ from fodiff_experiments.store import SweepStore
 
 CONNECT_TIMEOUT = 30.0
 """Seconds to wait for an existing scheduler to answer."""
+PRELOAD = ("distributed", "fodiff_experiments.runner", "fodiff_experiments.tuning")
+"""Modules the local workers' fork server imports once, before it forks any worker."""
 
 
 def default_workers() -> int:
@@ -37,27 +40,31 @@ def open_client(workers: int | None = None, scheduler: str | None = None) -> Ite
     """A Dask client: on the cluster at ``scheduler``, or on a LocalCluster of ``workers``.
 
     The LocalCluster (default :func:`default_workers` processes, one thread each, no
-    dashboard) lives as long as the context. Its workers are forked from this process, which
-    has imported the core already: with Dask's default (spawn) each worker imported numpy,
-    scipy, distributed and the core anew, 3-5 s of a sweep on two cores.
+    dashboard) lives as long as the context. Its workers are forked by a fork server that
+    has imported distributed and the experiments' modules once (:data:`PRELOAD`): with
+    Dask's default, spawn, each worker imported them anew, 3-5 s of a sweep on two cores;
+    forking this process itself is as fast but not safe once it runs threads.
     """
     if scheduler is not None:
         with Client(scheduler, timeout=CONNECT_TIMEOUT) as client:
             yield client
         return
     count = default_workers() if workers is None else workers
-    with (
-        dask.config.set({"distributed.worker.multiprocessing-method": "fork"}),
-        LocalCluster(
-            n_workers=count,
-            threads_per_worker=1,
-            processes=True,
-            dashboard_address=None,
-            silence_logs=logging.ERROR,
-        ) as cluster,
-        Client(cluster) as client,
-    ):
-        yield client
+    with dask.config.set({"distributed.worker.multiprocessing-method": "forkserver"}):
+        # distributed names its own preload on first use; ours replaces it before the server
+        # starts (later calls change nothing: the server runs once per process).
+        get_mp_context().set_forkserver_preload(list(PRELOAD))
+        with (
+            LocalCluster(
+                n_workers=count,
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=None,
+                silence_logs=logging.ERROR,
+            ) as cluster,
+            Client(cluster) as client,
+        ):
+            yield client
 
 
 @dataclass
