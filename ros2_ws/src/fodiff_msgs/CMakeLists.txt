@@ -14,6 +14,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/SprayCommand.msg"
   "msg/RobotCell.msg"
   "msg/CoverageState.msg"
+  "msg/RunEvent.msg"
   DEPENDENCIES std_msgs geometry_msgs
 )
 

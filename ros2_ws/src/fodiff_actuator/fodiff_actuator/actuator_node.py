@@ -9,14 +9,15 @@ node only translates.
 from __future__ import annotations
 
 import dataclasses
+import time
 from enum import Enum, auto
 from functools import partial
 from typing import Any
 
 from fodiff_core.errors import ParameterError
 from fodiff_core.scenario import ParamSpec, Scenario
-from fodiff_core.system import ActuatorSnapshot, ActuatorStep, CoverageSnapshot
-from fodiff_msgs.msg import ActuatorState, CoverageState, SprayCommand
+from fodiff_core.system import ActuatorSnapshot, CoverageSnapshot, RejoinedActuator
+from fodiff_msgs.msg import ActuatorState, CoverageState, RunEvent, SprayCommand
 from fodiff_ros.convert import (
     actuator_state_msg,
     coverage_snapshot,
@@ -24,9 +25,12 @@ from fodiff_ros.convert import (
     step_nanoseconds,
 )
 from fodiff_ros.errors import MessageError
+from fodiff_ros.events import EventKind, RunEventData, run_event_data
 from fodiff_ros.graph import (
     ACTUATOR_NODE,
+    COORDINATOR_NODE,
     COVERAGE_STATE_TOPIC,
+    EVENTS_TOPIC,
     actuator_node,
     actuator_state_topic,
     spray_topic,
@@ -82,10 +86,16 @@ OPTIONS = (
 )
 
 
+# Wall seconds an actuator waits, once the coordinator's CoverageState publisher is matched,
+# for the CoverageStates it keeps (transient local) before announcing itself.
+HISTORY_SETTLE = 0.5
+
+
 class Phase(Enum):
     """Where the actuator is in the protocol."""
 
     CHECKING_ID = auto()  # looking for another actuator with the same robot id
+    JOINING = auto()  # announced to a run under way; waiting for the coordinator's rejoin step
     STEPPING = auto()  # announced; waiting for CoverageState(k)
     DONE = auto()
 
@@ -122,7 +132,9 @@ class ActuatorNode(LockstepNode):
         self.startup_timeout = float(options[STARTUP_TIMEOUT_SPEC.name])
         self.duplicate_check = float(options[DUPLICATE_CHECK_SPEC.name])
         reject_unknown(self)
-        self.core = ActuatorStep(self.scenario, self.robot_id)
+        self.core = RejoinedActuator(self.scenario, self.robot_id, 0)
+        self.latest_coverage = -1  # the last step of CoverageState heard (a run under way)
+        self._coverage_matched_at: float | None = None  # when the coordinator was matched
         self.dt_ns = step_nanoseconds(self.scenario.field.dt)
         self.last_step = self.scenario.n_steps
         self.state_topic = actuator_state_topic(self.robot_id)
@@ -138,10 +150,21 @@ class ActuatorNode(LockstepNode):
             self.scenario.field.dt,
             self.robot_id,
         )
+        self.listen(
+            RunEvent,
+            EVENTS_TOPIC,
+            LOCKSTEP,
+            self._on_event,
+            run_event_data,
+            self.scenario.robots.count,
+        )
         self.phase = Phase.CHECKING_ID
         self.watchdog(self._tick, self.timeout)
         if self.duplicate_check == 0:
             self._announce()
+
+    def event_step(self) -> int:
+        return self.core.step
 
     @property
     def announced(self) -> bool:
@@ -155,20 +178,38 @@ class ActuatorNode(LockstepNode):
         self.spray_publisher = self.create_publisher(
             SprayCommand, spray_topic(self.robot_id), LOCKSTEP
         )
-        self.phase = Phase.STEPPING
+        # A run under way (its CoverageStates are kept for late joiners): rejoin it.
+        self.phase = Phase.JOINING if self.latest_coverage >= 0 else Phase.STEPPING
         self.progressed()
         self._send_state(self.core.state())
+
+    def _on_event(self, event: RunEventData) -> None:
+        """The coordinator's rejoin step for this robot: start afresh there."""
+        if (
+            self.phase is Phase.JOINING
+            and event.kind is EventKind.REJOINED
+            and event.node == COORDINATOR_NODE
+            and event.robot_id == self.robot_id
+            and event.step > self.latest_coverage
+        ):
+            self.core = RejoinedActuator(self.scenario, self.robot_id, event.step)
+            self.phase = Phase.STEPPING
+            self.progressed()
+            self.get_logger().info(f"rejoining the run at step {event.step}")
 
     def _send_state(self, snapshot: ActuatorSnapshot) -> None:
         self.send(self.state_publisher, snapshot, partial(actuator_state_msg, snapshot, self.dt_ns))
 
     def _on_coverage(self, coverage: CoverageSnapshot) -> None:
+        self.latest_coverage = max(self.latest_coverage, coverage.step)
         spray_publisher = self.spray_publisher
         if self.phase is not Phase.STEPPING or spray_publisher is None:
             return  # not announced yet, or done
         step = self.core.step
         if coverage.step != step:
-            if coverage.step > step:
+            if step == 0 and not self.started:  # a run under way: wait for the rejoin step
+                self.phase = Phase.JOINING
+            elif coverage.step > step:
                 error = MessageError(f"step {coverage.step} while at {step}")
                 self.reject(COVERAGE_STATE_TOPIC, error)
             return
@@ -186,6 +227,20 @@ class ActuatorNode(LockstepNode):
             return
         self._send_state(self.core.advance())
 
+    def _history_settled(self) -> bool:
+        """Whether the coordinator is matched and the CoverageStates it keeps had time to come.
+
+        Holding some means the run is under way: the robot then rejoins it instead of
+        starting at step 0. A coordinator not seen within the start-up timeout is not
+        waited for longer.
+        """
+        if self.count_publishers(COVERAGE_STATE_TOPIC) < 1:
+            return self.waited() > self.startup_timeout
+        now = time.monotonic()
+        if self._coverage_matched_at is None:
+            self._coverage_matched_at = now
+        return now - self._coverage_matched_at >= HISTORY_SETTLE
+
     def _end(self, exit_code: int, reason: str) -> None:
         self.phase = Phase.DONE
         self.finish(exit_code, reason)
@@ -200,7 +255,7 @@ class ActuatorNode(LockstepNode):
                     f"robot_id = {self.robot_id} is already used by another actuator node "
                     f"(two publishers on {self.state_topic}); allowed: one node per robot id",
                 )
-            elif self.waited() > self.duplicate_check:
+            elif self.waited() > self.duplicate_check and self._history_settled():
                 self._announce()
             return
         # Before step 0 the field itself may wait startup_timeout for the other nodes.

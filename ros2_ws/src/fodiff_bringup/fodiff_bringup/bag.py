@@ -21,8 +21,10 @@ from fodiff_ros.convert import (
     spray_command_data,
 )
 from fodiff_ros.errors import MessageError
+from fodiff_ros.events import run_event_data
 from fodiff_ros.graph import (
     COVERAGE_STATE_TOPIC,
+    EVENTS_TOPIC,
     FIELD_STATE_TOPIC,
     actuator_of_topic,
     spray_topic,
@@ -96,6 +98,8 @@ def _adder(
         )
     if topic == COVERAGE_STATE_TOPIC:
         return lambda message: steps.add_coverage(coverage_snapshot(message, settings.dt))
+    if topic == EVENTS_TOPIC:  # the field's losses: the sprays not to wait for
+        return lambda message: steps.add_event(run_event_data(message, scenario.robots.count))
     robot_id = actuator_of_topic(topic)
     if robot_id is not None and topic == spray_topic(robot_id):
         # the robots' states are not needed: their positions come with the commands

@@ -33,8 +33,9 @@ from fodiff_core.scenario import Scenario, scenario_yaml
 from fodiff_core.system import FieldSnapshot
 from fodiff_field import field_node
 from fodiff_ros.cli import ROS_ARGS
+from fodiff_ros.events import RunEventData
 from fodiff_ros.executors import make_executor
-from fodiff_ros.graph import graph_topics, node_names
+from fodiff_ros.graph import COORDINATOR_NODE, FIELD_NODE, graph_topics, node_names
 from fodiff_ros.local_bus import LocalBus
 from fodiff_ros.lockstep_node import EXIT_INTERRUPTED, LockstepNode
 from fodiff_ros.runner import bound_cleanup, end_cleanup
@@ -58,6 +59,8 @@ OVER_CHECK_PERIOD = 0.05
 STOP_GRACE = 10.0
 # Wall seconds the monitor may still receive messages once every node process has ended.
 MONITOR_GRACE = 5.0
+# The nodes without which the run cannot go on; an actuator that ends is a lost robot.
+ESSENTIAL_NODES = (FIELD_NODE, COORDINATOR_NODE)
 
 
 @dataclass
@@ -66,9 +69,11 @@ class Outcome:
 
     result: RunResult
     complete: bool  # every step of the scenario was recorded
-    failures: list[str] = field(default_factory=list)  # one line per node that failed
+    failures: list[str] = field(default_factory=list)  # field or coordinator failed
     wall_seconds: float = 0.0
     rejected: dict[str, int] = field(default_factory=dict)  # node -> malformed messages
+    events: list[RunEventData] = field(default_factory=list)  # robots lost, rejoined; refusals
+    robot_exits: list[str] = field(default_factory=list)  # actuators that ended early or failed
 
     @property
     def exit_code(self) -> int:
@@ -253,24 +258,24 @@ def run_in_process(
         if on_built is not None:
             on_built(graph)
 
+        essential = [node for node in graph if node.get_name() in ESSENTIAL_NODES]
+
         def over() -> bool:
-            failed = any(node.finished and node.exit_code for node in graph)
-            done = all(node.finished for node in graph) and session.monitor.steps.complete
+            failed = any(node.finished and node.exit_code for node in essential)
+            done = all(node.finished for node in essential) and session.monitor.steps.complete
             return failed or done
 
         session.spin_until(over, started + wall_timeout)
         session.drain_recorder(graph)
-        failures = [
-            f"{node.get_name()} exited with code {node.exit_code}"
-            for node in graph
-            if node.finished and node.exit_code
-        ]
+        ends = {node.get_name(): node.exit_code for node in graph if node.finished}
         return Outcome(
             session.monitor.steps.result(),
             session.monitor.steps.complete,
-            failures,
+            _failures(ends, essential=True),
             time.monotonic() - started,
             {node.get_name(): sum(node.rejected.values()) for node in graph},
+            list(session.monitor.events),
+            _failures(ends, essential=False),
         )
     finally:
         session.close()
@@ -371,10 +376,11 @@ def run_processes(
             ended_at: list[float] = []
 
             def over() -> bool:
-                codes = [process.poll() for process in processes.values()]
-                if any(code not in (None, 0) for code in codes):
+                codes = {name: process.poll() for name, process in processes.items()}
+                # An actuator that ends is a lost robot: the field and the coordinator go on.
+                if any(codes.get(name) not in (None, 0) for name in ESSENTIAL_NODES):
                     return True
-                if not all(code == 0 for code in codes):
+                if any(code is None for code in codes.values()):
                     return False
                 ended_at[:] = ended_at or [time.monotonic()]
                 # Every node is done: the monitor gets a moment for messages still in flight.
@@ -386,7 +392,11 @@ def run_processes(
             session.spin_until(over, started + wall_timeout)
             # A terminal's Ctrl-C reaches every process of the group, and a node may exit
             # before this process's executor has handled its own SIGINT: it is the same Ctrl-C.
-            if any(process.returncode == EXIT_INTERRUPTED for process in processes.values()):
+            if any(
+                process.returncode == EXIT_INTERRUPTED
+                for name, process in processes.items()
+                if name in ESSENTIAL_NODES
+            ):
                 raise KeyboardInterrupt
             ended = session.monitor.steps.complete  # else a node failed or time ran out
         except BaseException:
@@ -395,17 +405,31 @@ def run_processes(
         finally:
             _stop(processes, let_finish=ended)
             session.close()
-        failures = [
-            f"{name} exited with code {process.returncode}"
-            for name, process in processes.items()
-            if process.returncode != 0
-        ]
+        ends = {name: process.returncode for name, process in processes.items()}
         return Outcome(
             session.monitor.steps.result(),
             session.monitor.steps.complete,
-            failures,
+            _failures(ends, essential=True),
             time.monotonic() - started,
+            events=list(session.monitor.events),
+            robot_exits=_failures(ends, essential=False),
         )
+
+
+def _failures(exit_codes: Mapping[str, int], *, essential: bool) -> list[str]:
+    """One line per node of ``exit_codes`` (name -> code) that did not end with 0.
+
+    Args:
+        exit_codes: The nodes that ended, with their exit codes (negative: killed by signal).
+        essential: Only the field and the coordinator (else only the actuators).
+    """
+    lines = []
+    for name, code in exit_codes.items():
+        if code == 0 or (name in ESSENTIAL_NODES) != essential:
+            continue
+        how = f"killed by {signal.Signals(-code).name}" if code < 0 else f"exit code {code}"
+        lines.append(f"{name} ended early ({how})")
+    return lines
 
 
 def _stop(processes: Mapping[str, subprocess.Popen[bytes]], *, let_finish: bool) -> None:

@@ -7,20 +7,25 @@ object the headless driver returns (and can be compared with it number for numbe
 
 from __future__ import annotations
 
+import dataclasses
+import math
 from collections.abc import Callable
 from typing import Any
 
 from fodiff_core.driver import RunResult, SeriesRecorder
 from fodiff_core.scenario import Scenario
 from fodiff_core.system import CoverageSnapshot, FieldSnapshot, SprayCommandData
-from fodiff_msgs.msg import CoverageState, FieldState, SprayCommand
+from fodiff_msgs.msg import CoverageState, FieldState, RunEvent, SprayCommand
 from fodiff_ros.convert import (
     coverage_snapshot,
     field_snapshot,
     spray_command_data,
 )
+from fodiff_ros.events import EventKind, RunEventData, run_event_data
 from fodiff_ros.graph import (
     COVERAGE_STATE_TOPIC,
+    EVENTS_TOPIC,
+    FIELD_NODE,
     FIELD_STATE_TOPIC,
     MONITOR_NODE,
     spray_topic,
@@ -52,6 +57,8 @@ class StepAssembler:
         self.fields: dict[int, dict[int, FieldSnapshot]] = {}
         self.coverage: dict[int, dict[int, CoverageSnapshot]] = {}
         self.commands: dict[int, dict[int, SprayCommandData]] = {}
+        # robot id -> [first, end) steps the field went without its sprays (its events)
+        self.spray_gaps: dict[int, list[list[float]]] = {}
         self.recorded = -1
 
     def add_field(self, snapshot: FieldSnapshot) -> None:
@@ -62,6 +69,25 @@ class StepAssembler:
 
     def add_command(self, data: SprayCommandData) -> None:
         self._hold(self.commands, data.step, data.robot_id, data)
+
+    def add_event(self, event: RunEventData) -> None:
+        """The field's losses and rejoins: the steps whose sprays not to wait for.
+
+        A robot that died after its ActuatorState(k) still has a cell in CoverageState(k),
+        but no SprayCommand(k) ever comes; the field's LOST event says so.
+        """
+        if event.node != FIELD_NODE:
+            return
+        gaps = self.spray_gaps.setdefault(event.robot_id, [])
+        if event.kind is EventKind.LOST:
+            gaps.append([event.step, math.inf])
+        elif event.kind is EventKind.REJOINED and gaps:
+            gaps[-1][1] = event.step
+        self._record_ready()
+
+    def _sprays(self, robot_id: int, step: int) -> bool:
+        """Whether the field applied (so the monitor awaits) the robot's spray of ``step``."""
+        return not any(first <= step < end for first, end in self.spray_gaps.get(robot_id, ()))
 
     def _hold(self, parts: dict[int, dict[int, Any]], step: int, key: int, item: Any) -> None:
         if step > self.recorded:  # else a repeat of a recorded step
@@ -80,7 +106,9 @@ class StepAssembler:
                 coverage = self.coverage.get(step, {}).get(0)
                 if coverage is None:
                     return
-                ids = [cell.robot_id for cell in coverage.cells]
+                ids = [
+                    cell.robot_id for cell in coverage.cells if self._sprays(cell.robot_id, step)
+                ]
                 commands = self.commands.get(step, {})
                 if not set(ids) <= set(commands):
                     return
@@ -95,8 +123,17 @@ class StepAssembler:
         return self.recorded >= self.scenario.n_steps
 
     def result(self) -> RunResult:
-        """The time series recorded so far (rows past ``recorded`` stay zero)."""
-        return self.recorder.result(self.scenario)
+        """The time series of the steps recorded so far (steps 0..``recorded``).
+
+        A run cut short (a node killed, Ctrl-C) gives fewer rows than the scenario's
+        steps: tables, summaries and figures then never show times that were not simulated.
+        """
+        full = self.recorder.result(self.scenario)
+        rows = self.recorded + 1
+        if rows == full.t.shape[0]:
+            return full
+        series = [item.name for item in dataclasses.fields(full) if item.name != "scenario"]
+        return dataclasses.replace(full, **{name: getattr(full, name)[:rows] for name in series})
 
 
 class MonitorNode(TransportNode):
@@ -121,8 +158,12 @@ class MonitorNode(TransportNode):
         self.scenario = scenario
         self.steps = StepAssembler(scenario, metrics_only=metrics_only)
         self.progress = progress
+        self.events: list[RunEventData] = []  # robots lost and rejoined, refusals
         qos = with_depth(LOCKSTEP, MONITOR_DEPTH)
         settings = scenario.field
+        self.listen(
+            RunEvent, EVENTS_TOPIC, qos, self._on_event, run_event_data, scenario.robots.count
+        )
         self.listen(
             FieldState,
             FIELD_STATE_TOPIC,
@@ -152,6 +193,10 @@ class MonitorNode(TransportNode):
                 spray_command_data,
                 robot_id,
             )
+
+    def _on_event(self, event: RunEventData) -> None:
+        self.events.append(event)
+        self.steps.add_event(event)
 
     def _on_field(self, snapshot: FieldSnapshot) -> None:
         self.steps.add_field(snapshot)

@@ -20,6 +20,7 @@ from fodiff_core.errors import ParameterError
 from fodiff_core.scenario import PRESETS, Scenario, load_scenario
 from fodiff_core.system import FieldSnapshot, check_sources_in_square
 from fodiff_ros.errors import TuningError
+from fodiff_ros.events import refusals, robot_changes
 from fodiff_ros.tuning import Tuning
 from rclpy.executors import ExternalShutdownException
 
@@ -187,8 +188,21 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
     for failure in outcome.failures:
         print(f"run_system: {failure}", file=sys.stderr)
+    for line in outcome.robot_exits:
+        print(f"run_system: {line}", file=sys.stderr)
+    for event in robot_changes(outcome.events):
+        print(f"run_system: {event.describe(scenario.field.dt)}", file=sys.stderr)
+    for (node, topic), count in refusals(outcome.events).items():
+        print(f"run_system: {node} refused {count} message(s) on {topic}", file=sys.stderr)
     if not outcome.complete:
-        print("run_system: the run did not complete", file=sys.stderr)
+        last = outcome.result.n_steps
+        simulated = (
+            f"steps 0..{last} of {scenario.n_steps} were simulated "
+            f"(t <= {last * scenario.field.dt:.3f} s)"
+            if last >= 0
+            else "no step was simulated"
+        )
+        print(f"run_system: the run did not complete: {simulated}", file=sys.stderr)
     print(format_table(outcome.result))
     if outcome.wall_seconds:
         print(

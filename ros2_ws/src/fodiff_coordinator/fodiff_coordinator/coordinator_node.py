@@ -14,7 +14,13 @@ from enum import Enum, auto
 from functools import partial
 from typing import Any
 
-from fodiff_core.system import ActuatorSnapshot, CoordinatorStep, FieldSnapshot, Partition
+from fodiff_core.system import (
+    ActuatorSnapshot,
+    CoordinatorStep,
+    FieldSnapshot,
+    Partition,
+    rejoin_step,
+)
 from fodiff_core.system.snapshots import Point
 from fodiff_msgs.msg import ActuatorState, CoverageState, FieldState
 from fodiff_ros.convert import (
@@ -23,6 +29,7 @@ from fodiff_ros.convert import (
     field_snapshot,
     step_nanoseconds,
 )
+from fodiff_ros.events import EventKind
 from fodiff_ros.graph import (
     COORDINATOR_NODE,
     COVERAGE_MARKERS_TOPIC,
@@ -75,6 +82,9 @@ class CoordinatorNode(LockstepNode):
         self.fields: dict[int, FieldSnapshot] = {}
         self.positions: dict[int, dict[int, ActuatorSnapshot]] = {}
         self.partition: Partition | None = None  # of the current step, once its states are in
+        # robot id -> (the step it rejoins at, its announcement: ActuatorState(0) of a restart)
+        self.joining: dict[int, tuple[int, ActuatorSnapshot]] = {}
+        self.announced: dict[int, ActuatorSnapshot] = {}  # of live robots: a restart
         self.phase = Phase.AWAITING_FIELD
 
         self.coverage_publisher = self.create_publisher(
@@ -105,6 +115,9 @@ class CoordinatorNode(LockstepNode):
             )
         self.watchdog(self._tick, self.timeout)
 
+    def event_step(self) -> int:
+        return self.core.step
+
     def _on_field(self, snapshot: FieldSnapshot) -> None:
         if snapshot.step < self.core.step or snapshot.step in self.fields:
             return  # already handled (a repeat delivered late)
@@ -116,14 +129,41 @@ class CoordinatorNode(LockstepNode):
         self._compute_ready()
 
     def _on_actuator(self, snapshot: ActuatorSnapshot) -> None:
-        if snapshot.robot_id not in self.live or snapshot.step < self.core.step:
+        if snapshot.robot_id not in self.live:
+            self._on_announcement(snapshot)
+            return
+        if snapshot.step < self.core.step:
+            if snapshot.step == 0:  # restarted before it was declared lost: rejoins after
+                self.announced[snapshot.robot_id] = snapshot
             return
         self.positions.setdefault(snapshot.step, {}).setdefault(snapshot.robot_id, snapshot)
         self._compute_ready()
 
+    def _on_announcement(self, snapshot: ActuatorSnapshot) -> None:
+        """A lost robot restarted (ActuatorState(0)): it rejoins at the next coverage step."""
+        robot_id = snapshot.robot_id
+        if snapshot.step != 0 or robot_id in self.joining or self.phase is Phase.DONE:
+            return  # a lost robot's late state, or a repeat
+        step = rejoin_step(self.scenario, self.core.step)
+        if step > self.last_step:
+            self.get_logger().warning(f"robot {robot_id} announced itself after the last rejoin")
+            return
+        self.joining[robot_id] = (step, snapshot)
+        self.get_logger().info(f"robot {robot_id} announced itself again: rejoins at step {step}")
+        self.report_change(EventKind.REJOINED, robot_id, step, "announced itself again")
+
+    def _admit_joining(self, step: int) -> None:
+        """Robots rejoining at ``step`` are live, at their announced (start) position."""
+        for robot_id, (start, announcement) in list(self.joining.items()):
+            if start == step:
+                del self.joining[robot_id]
+                self.live.add(robot_id)
+                self.positions.setdefault(step, {})[robot_id] = announcement
+
     def _compute_ready(self) -> None:
         while self.phase is not Phase.DONE:
             step = self.core.step
+            self._admit_joining(step)
             positions = self.positions.get(step, {})
             if not self.live.issubset(positions):
                 return
@@ -179,11 +219,12 @@ class CoordinatorNode(LockstepNode):
             return
         held = self.positions.get(step, {})
         for robot_id in sorted(self.live - set(held)):
-            self.get_logger().error(
-                f"robot {robot_id} sent no ActuatorState for step {step} within {limit} s: "
-                "declared lost, the run goes on"
-            )
+            why = f"sent no ActuatorState for step {step} within {limit} s"
+            self.get_logger().error(f"robot {robot_id} {why}: declared lost, the run goes on")
             self.live.discard(robot_id)
+            self.report_change(EventKind.LOST, robot_id, step, why)
+            if robot_id in self.announced:
+                self._on_announcement(self.announced.pop(robot_id))
         if not self.live:
             self._end(EXIT_FAILED, "every robot is lost")
             return

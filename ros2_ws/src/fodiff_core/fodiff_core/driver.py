@@ -25,6 +25,7 @@ from fodiff_core.system import (
     CoverageSnapshot,
     FieldSnapshot,
     FieldStep,
+    RejoinedActuator,
     SprayCommandData,
 )
 
@@ -190,6 +191,8 @@ def run(
     progress: Progress | None = None,
     progress_every: int = 100,
     lost: Mapping[int, int] | None = None,
+    rejoined: Mapping[int, int] | None = None,
+    lost_states: Mapping[int, int] | None = None,
 ) -> RunResult:
     """Run ``scenario`` headless for ``duration`` seconds (default ``run.duration``).
 
@@ -200,11 +203,19 @@ def run(
         progress_every: Steps between progress calls, >= 1.
         lost: Robot id -> first step it is missing (as when the ROS graph declares it lost):
             from that step on it sends no state and no spray, and the others share its cell.
+        rejoined: Robot id -> step it rejoins at (after its loss, as a robot restarted with
+            its id does in the ROS graph): from its start position, with fresh controller
+            memory (``RejoinedActuator``).
+        lost_states: Robot id -> first step without its ActuatorState when that is one step
+            after its ``lost`` step, as the coordinator sees a robot that died after sending
+            its state: it still has a cell at its loss step but sends no spray there.
+            Default: the ``lost`` step (the robot is in no cell from then on).
 
     Raises:
         ParameterError: a duration that is not a positive whole number of steps, a bad
-            ``progress_every``, a ``lost`` entry naming no robot or losing all of them, or
-            a source that leaves the unit square within the run.
+            ``progress_every``, a ``lost`` entry naming no robot, a ``rejoined`` entry for
+            a robot not lost before it, a step with no robot left, or a source that leaves
+            the unit square within the run.
     """
     dt = scenario.field.dt
     n_steps = (
@@ -220,16 +231,23 @@ def run(
         )
         for robot_id, step in (lost or {}).items()
     }
-    if len(loss) == count and min(loss.values()) <= n_steps:
-        raise ParameterError(f"lost = {dict(loss)!r} loses every robot; keep at least one")
+    rejoin = _rejoins(loss, rejoined or {})
+    _check_someone_live(count, loss, rejoin, n_steps)
+    states_loss = {**loss, **_late_losses(loss, lost_states or {})}
     field = FieldStep(scenario, n_steps)
     coordinator = CoordinatorStep(scenario)
-    actuators = [ActuatorStep(scenario, robot_id) for robot_id in range(count)]
+    actuators: list[ActuatorStep | RejoinedActuator] = [
+        ActuatorStep(scenario, robot_id) for robot_id in range(count)
+    ]
     robots = {actuator.robot_id: actuator.state() for actuator in actuators}  # ActuatorState(0)
     recorder = SeriesRecorder(n_steps, count)
     for k in range(n_steps + 1):
-        live = [actuator for actuator in actuators if k < loss.get(actuator.robot_id, k + 1)]
-        states = [robots[actuator.robot_id] for actuator in live]
+        for robot_id in (i for i, step in rejoin.items() if step == k):  # announced: fresh
+            actuators[robot_id] = RejoinedActuator(scenario, robot_id, k)
+            robots[robot_id] = actuators[robot_id].state()
+        live = [actuator for actuator in actuators if _live(actuator.robot_id, k, loss, rejoin)]
+        covered = [i for i in range(count) if _live(i, k, states_loss, rejoin)]
+        states = [robots[robot_id] for robot_id in covered]
         snapshot = field.state()  # 1. FieldState(k)
         coverage = coordinator.update(  # 2. CoverageState(k)
             k, snapshot.sensors, {state.robot_id: state.position for state in states}
@@ -248,3 +266,42 @@ def run(
     if progress is not None and n_steps % progress_every != 0:
         progress(n_steps, n_steps)
     return recorder.result(scenario)
+
+
+def _rejoins(loss: Mapping[int, int], rejoined: Mapping[int, int]) -> dict[int, int]:
+    """``rejoined`` checked: each robot lost before the step it rejoins at."""
+    checked = {}
+    for robot_id, step in rejoined.items():
+        if robot_id not in loss:
+            raise ParameterError(f"rejoined[{robot_id}]: robot {robot_id} is not lost")
+        checked[robot_id] = check_int(f"rejoined[{robot_id}]", step, low=loss[robot_id] + 1)
+    return checked
+
+
+def _late_losses(loss: Mapping[int, int], lost_states: Mapping[int, int]) -> dict[int, int]:
+    """``lost_states`` checked: each robot lost, its states lost then or one step later."""
+    checked = {}
+    for robot_id, step in lost_states.items():
+        if robot_id not in loss:
+            raise ParameterError(f"lost_states[{robot_id}]: robot {robot_id} is not lost")
+        low = loss[robot_id]
+        checked[robot_id] = check_int(f"lost_states[{robot_id}]", step, low=low, high=low + 1)
+    return checked
+
+
+def _live(robot_id: int, step: int, loss: Mapping[int, int], rejoin: Mapping[int, int]) -> bool:
+    """Whether the robot takes part in ``step``: before its loss, or from its rejoin on."""
+    return step < loss.get(robot_id, step + 1) or step >= rejoin.get(robot_id, step + 1)
+
+
+def _check_someone_live(
+    count: int, loss: Mapping[int, int], rejoin: Mapping[int, int], n_steps: int
+) -> None:
+    """Raise ParameterError if some step of the run would have no robot left."""
+    changes = sorted({0, *loss.values(), *rejoin.values()} & set(range(n_steps + 1)))
+    for step in changes:
+        if count and not any(_live(i, step, loss, rejoin) for i in range(count)):
+            raise ParameterError(
+                f"lost = {dict(loss)!r} with rejoined = {dict(rejoin)!r} loses every robot at "
+                f"step {step}; keep at least one"
+            )

@@ -17,12 +17,14 @@ from typing import Any
 
 from fodiff_core.scenario import ParamSpec
 from fodiff_core.system import FieldStep, SprayCommandData
-from fodiff_msgs.msg import FieldState, SprayCommand
+from fodiff_msgs.msg import FieldState, RunEvent, SprayCommand
 from fodiff_ros.convert import clock_msg, field_state_msg, spray_command_data, step_nanoseconds
 from fodiff_ros.errors import MessageError
+from fodiff_ros.events import EventKind, RunEventData, run_event_data
 from fodiff_ros.graph import (
     CLOCK_TOPIC,
     COORDINATOR_NODE,
+    EVENTS_TOPIC,
     FIELD_IMAGE_TOPIC,
     FIELD_NODE,
     FIELD_STATE_TOPIC,
@@ -105,6 +107,7 @@ class FieldNode(LockstepNode):
         self.dt_ns = step_nanoseconds(self.scenario.field.dt)
         self.last_step = self.scenario.n_steps
         self.live = set(range(self.scenario.robots.count))
+        self.joining: dict[int, int] = {}  # robot id -> the step it rejoins at
         self.sprays: dict[int, SprayCommandData] = {}
 
         self.clock_publisher = self.create_publisher(Clock, CLOCK_TOPIC, LATEST)
@@ -119,6 +122,14 @@ class FieldNode(LockstepNode):
                 spray_command_data,
                 robot_id,
             )
+        self.listen(
+            RunEvent,
+            EVENTS_TOPIC,
+            LOCKSTEP,
+            self._on_event,
+            run_event_data,
+            self.scenario.robots.count,
+        )
         self.phase = Phase.DISCOVERING
         self._wall_start = 0.0
         self.paced_steps = 0  # steps held back to follow the wall clock
@@ -126,6 +137,9 @@ class FieldNode(LockstepNode):
             self.steady_timer(PACING_PERIOD, self._tick)
         else:
             self.watchdog(self._tick, self.timeout)
+
+    def event_step(self) -> int:
+        return self.core.step
 
     # --- protocol ---------------------------------------------------------------------------
 
@@ -168,6 +182,8 @@ class FieldNode(LockstepNode):
         self._publish_state()
 
     def _publish_state(self) -> None:
+        for robot_id in [i for i, step in self.joining.items() if step == self.core.step]:
+            self._admit(robot_id)
         snapshot = self.core.state()
         self.publish_watched(self.clock_publisher, partial(clock_msg, snapshot.step, self.dt_ns))
         self.send(self.state_publisher, snapshot, partial(field_state_msg, snapshot, self.dt_ns))
@@ -207,6 +223,28 @@ class FieldNode(LockstepNode):
             self.get_logger().error(f"robot {robot_id} {why}: declared lost, the run goes on")
             self.live.discard(robot_id)
             self.sprays.pop(robot_id, None)
+            self.report_change(EventKind.LOST, robot_id, self.core.step, why)
+
+    def _on_event(self, event: RunEventData) -> None:
+        """The coordinator lets a lost robot rejoin at a step: expect its sprays from then on."""
+        robot_id, step = event.robot_id, event.step
+        if event.kind is not EventKind.REJOINED or event.node != COORDINATOR_NODE:
+            return
+        if step < self.core.step:
+            self.get_logger().error(
+                f"robot {robot_id}'s rejoin at step {step} came at step {self.core.step}: "
+                "too late, it stays lost"
+            )
+            return
+        self.joining[robot_id] = step  # as a rule it is still live: lost before that step
+        if step == self.core.step and self.phase is Phase.WAITING:
+            self._admit(robot_id)  # FieldState(step) is out already
+
+    def _admit(self, robot_id: int) -> None:
+        step = self.joining.pop(robot_id)
+        self.live.add(robot_id)
+        self.get_logger().info(f"robot {robot_id} rejoins at step {step}")
+        self.report_change(EventKind.REJOINED, robot_id, step, "announced itself again")
 
     def _tick(self) -> None:
         if self.phase is Phase.DISCOVERING:

@@ -25,6 +25,7 @@ FIELD_STATE_TOPIC = "/field/state"
 FIELD_IMAGE_TOPIC = "/field/image"
 COVERAGE_STATE_TOPIC = "/coverage/state"
 COVERAGE_MARKERS_TOPIC = "/coverage/markers"
+EVENTS_TOPIC = "/events"  # RunEvent: robots lost and rejoined, messages refused
 
 
 class Topic(NamedTuple):
@@ -72,6 +73,7 @@ def graph_topics(robot_count: int) -> dict[str, Topic]:
         Topic(FIELD_IMAGE_TOPIC, "sensor_msgs/msg/Image", LATEST),
         Topic(COVERAGE_STATE_TOPIC, "fodiff_msgs/msg/CoverageState", LOCKSTEP),
         Topic(COVERAGE_MARKERS_TOPIC, "visualization_msgs/msg/MarkerArray", LATEST),
+        Topic(EVENTS_TOPIC, "fodiff_msgs/msg/RunEvent", LOCKSTEP),
     ]
     for robot_id in range(robot_count):
         topics += [

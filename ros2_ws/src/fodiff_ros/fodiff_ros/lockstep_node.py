@@ -10,11 +10,17 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
+from functools import partial
 from typing import Any
 
 from fodiff_core.scenario import ParamSpec
+from fodiff_msgs.msg import RunEvent
 from rclpy.timer import Timer
 
+from fodiff_ros.errors import MessageError
+from fodiff_ros.events import NO_ROBOT, EventKind, RunEventData, run_event_msg
+from fodiff_ros.graph import EVENTS_TOPIC
+from fodiff_ros.qos import LOCKSTEP
 from fodiff_ros.transport import TransportNode
 
 TIMEOUT_SPEC = ParamSpec(
@@ -62,6 +68,9 @@ EXIT_FAILED = 1
 EXIT_BAD_PARAMETER = 2
 EXIT_INTERRUPTED = 130  # Ctrl-C or SIGTERM, as shells report a SIGINT
 
+# Wall seconds between two REFUSED events of one topic (each carries the count so far).
+REFUSED_EVENT_PERIOD = 1.0
+
 
 class LockstepNode(TransportNode):
     """A node of the lockstep protocol: bounded waits, and an exit code when it finishes."""
@@ -73,6 +82,35 @@ class LockstepNode(TransportNode):
         self.started = False  # the lockstep runs (see start_stepping)
         self._watchdog: tuple[Timer, float] | None = None  # its timer and timeout
         self._last_progress = time.monotonic()
+        self.dt_ns = 1  # the step in nanoseconds, set by the node once it knows its scenario
+        self.events_publisher = self.create_publisher(RunEvent, EVENTS_TOPIC, LOCKSTEP)
+        self._refusal_reported: dict[str, float] = {}  # topic -> wall time of its last event
+
+    def event_step(self) -> int:
+        """The step this node is at (stamps its REFUSED events)."""
+        return 0
+
+    def report_event(self, event: RunEventData) -> None:
+        """Publish ``event`` on /events (and post it on the bus)."""
+        self.send(self.events_publisher, event, partial(run_event_msg, event, self.dt_ns))
+
+    def report_change(self, kind: EventKind, robot_id: int, step: int, detail: str) -> None:
+        """Report robot ``robot_id`` lost or rejoined from ``step`` on."""
+        self.report_event(RunEventData(kind, self.get_name(), robot_id, step, detail=detail))
+
+    def reject(self, topic: str, error: MessageError) -> None:
+        """Count and log a refused message; report the count on /events (throttled)."""
+        super().reject(topic, error)
+        now = time.monotonic()
+        if now - self._refusal_reported.get(topic, -REFUSED_EVENT_PERIOD) >= REFUSED_EVENT_PERIOD:
+            self._refusal_reported[topic] = now
+            count = self.rejected[topic]
+            self.report_event(
+                RunEventData(
+                    EventKind.REFUSED, self.get_name(), NO_ROBOT, self.event_step(), topic,
+                    count, str(error),
+                )
+            )
 
     def watchdog(self, callback: Callable[[], None], timeout: float) -> Timer:
         """A wall-time timer for waits of ``timeout`` seconds.

@@ -17,6 +17,7 @@ from fodiff_core.system.builders import (
 )
 from fodiff_core.system.coordinator_step import CoordinatorStep, Partition
 from fodiff_core.system.field_step import FieldStep
+from fodiff_core.system.rejoin import RejoinedActuator, rejoin_step
 from fodiff_core.system.snapshots import (
     ActuatorSnapshot,
     CellReport,
@@ -36,10 +37,12 @@ __all__ = [
     "FieldSnapshot",
     "FieldStep",
     "Partition",
+    "RejoinedActuator",
     "SprayCommandData",
     "check_sources_in_square",
     "field_model",
     "point_sources",
+    "rejoin_step",
     "robot_params",
     "sensor_area",
 ]
