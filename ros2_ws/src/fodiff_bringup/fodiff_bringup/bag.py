@@ -21,12 +21,13 @@ from fodiff_ros.convert import (
     spray_command_data,
 )
 from fodiff_ros.errors import MessageError
-from fodiff_ros.events import run_event_data
+from fodiff_ros.events import RunEventData, run_event_data
 from fodiff_ros.graph import (
     COVERAGE_STATE_TOPIC,
     EVENTS_TOPIC,
     FIELD_STATE_TOPIC,
     actuator_of_topic,
+    graph_topics,
     spray_topic,
 )
 from fodiff_ros.introspection import message_class
@@ -85,6 +86,16 @@ def read_run(path: str | Path, scenario: Scenario) -> RunResult:
             with contextlib.suppress(MessageError):
                 add(decode(data, types[topic]))
     return steps.result()
+
+
+def run_events(path: str | Path, robot_count: int) -> list[RunEventData]:
+    """The run's events (robots lost and rejoined, refusals) recorded in the bag, in order."""
+    type_name = graph_topics(robot_count)[EVENTS_TOPIC].type_name
+    found = []
+    for _, _, data in records(path, {EVENTS_TOPIC}):
+        with contextlib.suppress(MessageError):
+            found.append(run_event_data(decode(data, type_name), robot_count))
+    return found
 
 
 def _adder(

@@ -16,6 +16,8 @@ mpl.use("Agg")
 
 import matplotlib.pyplot as plt
 import numpy as np
+from fodiff_ros.events import EventKind, robot_changes
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from fodiff_bringup.report_inputs import Series
@@ -35,12 +37,33 @@ def metric_figure(series: Sequence[Series], metric: str) -> Figure:
         axes.plot(
             item.t, getattr(item, metric), _STYLES[index % len(_STYLES)], label=item.label
         )
+        _mark_events(axes, item)
     axes.set_xlabel("time (s)")
     axes.set_ylabel(METRICS[metric])
     axes.grid(visible=True, alpha=0.3)
     axes.legend()
     figure.tight_layout()
     return figure
+
+
+def _mark_events(axes: Axes, item: Series) -> None:
+    """A bag's robot losses and rejoins as vertical lines, its refusals as crosses below."""
+    dt = item.result.scenario.field.dt if item.result is not None else 0.0
+    for event in robot_changes(list(item.events)):
+        lost = event.kind is EventKind.LOST
+        t = event.step * dt
+        axes.axvline(t, color="tab:red" if lost else "tab:green", linestyle=":", alpha=0.7)
+        verb = "lost" if lost else "rejoined"
+        axes.annotate(
+            f"robot {event.robot_id} {verb}", (t, 1.0), xycoords=("data", "axes fraction"),
+            rotation=90, va="top", ha="right", fontsize=7,
+        )
+    refused = [event.step * dt for event in item.events if event.kind is EventKind.REFUSED]
+    if refused:
+        axes.plot(
+            refused, np.zeros(len(refused)), "x", color="tab:purple",
+            transform=axes.get_xaxis_transform(), label=f"{item.label}: messages refused",
+        )
 
 
 def coverage_figure(item: Series) -> Figure:

@@ -22,9 +22,10 @@ from fodiff_core.driver import RunResult, paper_table
 from fodiff_core.errors import FodiffError
 from fodiff_core.scenario import Scenario, load_scenario
 from fodiff_core.scenario.yaml_io import flat_parameters
+from fodiff_ros.events import RunEventData
 from fodiff_ros.graph import COVERAGE_STATE_TOPIC, FIELD_STATE_TOPIC
 
-from fodiff_bringup.bag import messages, read_run
+from fodiff_bringup.bag import messages, read_run, run_events
 from fodiff_bringup.recorder import SCENARIO_KEY
 
 FloatArray = npt.NDArray[np.float64]
@@ -61,6 +62,7 @@ class Series:
     table: tuple[tuple[float, float, float], ...]  # (t, amount, l2_norm_nodal) at t = 1..T s
     result: RunResult | None = None  # bags only
     final: FinalState | None = None  # bags only
+    events: tuple[RunEventData, ...] = ()  # bags only: robots lost and rejoined, refusals
 
 
 def default_label(scenario_name: str, control: bool) -> str:
@@ -154,6 +156,7 @@ def load_bag(path: Path, fallback_scenario: str = "static") -> Series:
         table=tuple((row.t, row.amount, row.l2_norm_nodal) for row in paper_table(result)),
         result=result,
         final=final_state(path),
+        events=tuple(run_events(path, scenario.robots.count)),
     )
 
 
