@@ -6,8 +6,6 @@ from __future__ import annotations
 import os
 import signal
 import subprocess
-import sys
-import threading
 from pathlib import Path
 
 import pytest
@@ -16,7 +14,8 @@ from fodiff_bringup.report_inputs import load_bag
 from fodiff_core.scenario import preset
 from fodiff_ros.events import EventKind, robot_changes
 from fodiff_ros.graph import FIELD_NODE
-from fodiff_testing.processes import SCRIPTS, process_table, stop
+from fodiff_testing.interrupting import run_and_act
+from fodiff_testing.processes import process_table
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
@@ -44,38 +43,18 @@ def children(pid: int) -> dict[str, int]:
 
 def run_and_kill(bag: Path, victim: str) -> tuple[subprocess.CompletedProcess[str], list[int]]:
     """run_system.py --processes, SIGKILL of the node ``victim`` once t = 1 s is simulated."""
-    process = subprocess.Popen(
-        [
-            sys.executable, str(SCRIPTS / "run_system.py"), "--processes",
-            "--duration", str(DURATION), "--realtime-factor", "1", "--timeout", str(TIMEOUT),
-            "--bag", str(bag),
-        ],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=dict(os.environ),
-    )
-    assert process.stderr is not None
-    assert process.stdout is not None
-    lines: list[str] = []
     nodes: list[int] = []
 
-    def read_stderr() -> None:
-        assert process.stderr is not None
-        for line in process.stderr:
-            lines.append(line)
-            if line.startswith("t =   1.0") and not nodes:
-                started = children(process.pid)
-                nodes.extend(started.values())
-                os.kill(started[victim], signal.SIGKILL)
+    def kill(process: subprocess.Popen[str]) -> None:
+        started = children(process.pid)
+        nodes.extend(started.values())
+        os.kill(started[victim], signal.SIGKILL)
 
-    reader = threading.Thread(target=read_stderr)
-    reader.start()
-    try:
-        stdout = process.stdout.read()
-        process.wait(timeout=180.0)
-    finally:
-        stop(process)
-        reader.join(timeout=10.0)
-    output = subprocess.CompletedProcess(process.args, process.returncode, stdout, "".join(lines))
-    return output, nodes
+    arguments = [
+        "--processes", "--duration", str(DURATION), "--realtime-factor", "1",
+        "--timeout", str(TIMEOUT), "--bag", str(bag),
+    ]
+    return run_and_act("run_system.py", arguments, "t =   1.0", kill), nodes
 
 
 def table_times(stdout: str) -> list[float]:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import contextlib
 from collections.abc import Callable, Iterator
+from functools import cache
 from pathlib import Path
 from typing import Any
 
@@ -35,17 +36,36 @@ from fodiff_ros.wire import decode
 from rclpy.serialization import deserialize_message
 from rosbags.rosbag2 import Reader
 
+from fodiff_bringup.bag_recovery import Recovered, finished, recover, warn_recovered
 from fodiff_bringup.monitor import StepAssembler
 
 
 def topic_types(path: str | Path) -> dict[str, str]:
-    """Topic -> message type of every topic in the bag."""
+    """Topic -> message type of every topic in the bag (of its complete chunks if cut)."""
+    if not finished(path):
+        return {topic: kind for topic, kind, _ in _recovered(Path(path)).topics.values()}
     with Reader(Path(path)) as reader:
         return {connection.topic: connection.msgtype for connection in reader.connections}
 
 
+@cache
+def _recovered(path: Path) -> Recovered:
+    """The complete chunks of a bag cut short, read once; says on stderr how much."""
+    recovered = recover(path)
+    warn_recovered(recovered, path, "bag")
+    return recovered
+
+
 def records(path: str | Path, topics: set[str] | None = None) -> Iterator[tuple[str, int, bytes]]:
-    """(topic, timestamp in ns, CDR bytes) of the bag's messages on ``topics`` (None: all)."""
+    """(topic, timestamp in ns, CDR bytes) of the bag's messages on ``topics`` (None: all).
+
+    A bag cut short by a crash (no metadata.yaml) gives the messages of its complete chunks.
+    """
+    if not finished(path):
+        for topic, timestamp, data in _recovered(Path(path)).records:
+            if topics is None or topic in topics:
+                yield topic, timestamp, data
+        return
     with Reader(Path(path)) as reader:
         wanted = [
             connection

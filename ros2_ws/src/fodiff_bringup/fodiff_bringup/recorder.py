@@ -23,7 +23,10 @@ from rclpy.qos import QoSProfile
 from rclpy.serialization import deserialize_message
 from rosbags.interfaces import Connection
 from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.rosbag2.storage_mcap import McapWriter
 from rosgraph_msgs.msg import Clock
+
+from fodiff_bringup.bag_recovery import CHUNK_SECONDS
 
 DISCOVERY_PERIOD = 0.25  # wall seconds between looks for new topics
 RECORDER_DEPTH = 1000  # messages a subscription may hold while the recorder is busy
@@ -56,6 +59,7 @@ class RecorderNode(Node):
         self.connections: dict[str, Connection] = {}
         self.skipped: set[str] = set()
         self.sim_time_ns = 0
+        self._chunk_start_ns = 0  # simulated time the open MCAP chunk began at
         self._raw_subscriptions: list[Any] = []
         for topic in (topics or {}).values():
             self._record(topic.name, topic.type_name, with_depth(topic.qos, RECORDER_DEPTH))
@@ -98,7 +102,21 @@ class RecorderNode(Node):
     def _on_clock(self, topic: str, data: bytes) -> None:
         clock = deserialize_message(data, Clock).clock
         self.sim_time_ns = max(self.sim_time_ns, clock.sec * 1_000_000_000 + clock.nanosec)
+        if self.sim_time_ns - self._chunk_start_ns >= round(CHUNK_SECONDS * 1e9):
+            self._close_chunk()
         self._on_message(topic, data)
+
+    def _close_chunk(self) -> None:
+        """Write the open MCAP chunk to the file: a crash from now on cannot lose it.
+
+        rosbags' MCAP writer closes a chunk only at 1 MiB, which can hold seconds of a run;
+        its ``close_chunk`` is public, so the recorder closes one every CHUNK_SECONDS.
+        """
+        self._chunk_start_ns = self.sim_time_ns
+        storage = None if self.writer is None else self.writer.storage
+        if isinstance(storage, McapWriter) and storage.chunk.bio.tell():
+            storage.close_chunk()
+            storage.bio.flush()
 
     def _on_message(self, topic: str, data: bytes) -> None:
         if self.writer is None:

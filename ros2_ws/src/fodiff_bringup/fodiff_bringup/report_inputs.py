@@ -26,6 +26,7 @@ from fodiff_ros.events import RunEventData
 from fodiff_ros.graph import COVERAGE_STATE_TOPIC, FIELD_STATE_TOPIC
 
 from fodiff_bringup.bag import messages, read_run, run_events
+from fodiff_bringup.bag_recovery import finished
 from fodiff_bringup.recorder import SCENARIO_KEY
 
 FloatArray = npt.NDArray[np.float64]
@@ -73,7 +74,9 @@ def default_label(scenario_name: str, control: bool) -> str:
 
 
 def stored_scenario(path: Path) -> Scenario | None:
-    """The scenario a fodiff recorder stored in the bag, or None for an older bag."""
+    """The scenario a fodiff recorder stored in the bag, or None for an older or cut bag."""
+    if not finished(path):
+        return None  # cut short by a crash: the metadata was never written
     try:
         metadata = yaml.safe_load((path / "metadata.yaml").read_text(encoding="utf-8"))
         custom = metadata["rosbag2_bagfile_information"].get("custom_data") or {}
@@ -196,8 +199,8 @@ def load_input(path: Path, fallback_scenario: str = "static") -> Series:
         ReportError: ``path`` is neither, or cannot be read.
     """
     if path.is_dir():
-        if not (path / "metadata.yaml").is_file():
-            raise ReportError(f"{path}: a folder but not a bag (no metadata.yaml)")
+        if not (path / "metadata.yaml").is_file() and not any(path.glob("*.mcap")):
+            raise ReportError(f"{path}: a folder but not a bag (no metadata.yaml, no .mcap)")
         return load_bag(path, fallback_scenario)
     if path.suffix == ".json" and path.is_file():
         return load_json(path)

@@ -8,10 +8,12 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import signal
 import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
+from types import FrameType
 from typing import TextIO
 
 from fodiff_core import driver
@@ -25,6 +27,11 @@ from fodiff_ros.tuning import Tuning
 from rclpy.executors import ExternalShutdownException
 
 from fodiff_bringup.launch import Outcome, run_in_process, run_processes
+
+
+def interrupt(signum: int, frame: FrameType | None) -> None:
+    """SIGTERM acts as Ctrl-C: the nodes are stopped and the bag finished (exit code 130)."""
+    raise KeyboardInterrupt
 
 
 def scenario_from_options(options: argparse.Namespace) -> Scenario:
@@ -162,6 +169,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         file=sys.stderr,
     )
     node_options = {"lockstep.timeout": options.timeout, "realtime_factor": options.realtime_factor}
+    previous = signal.signal(signal.SIGTERM, interrupt)
     try:
         if options.headless:
             outcome = Outcome(driver.run(scenario, progress=progress.headless), True)
@@ -186,6 +194,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (KeyboardInterrupt, ExternalShutdownException):  # Ctrl-C: rclpy may raise either
         print("\nrun_system: interrupted; every node stopped, the bag is closed", file=sys.stderr)
         return 130
+    finally:
+        signal.signal(signal.SIGTERM, previous)
     for failure in outcome.failures:
         print(f"run_system: {failure}", file=sys.stderr)
     for line in outcome.robot_exits:
