@@ -41,12 +41,15 @@ class RecorderNode(Node):
         path: str | Path,
         topics: Mapping[str, Topic] | None = None,
         scenario_yaml: str | None = None,
+        *,
+        discover_new: bool = True,
         **kwargs: Any,
     ) -> None:
         """Open the bag; subscribe at once to ``topics`` (name -> Topic), later to any other.
 
         ``scenario_yaml`` (the run's parameter file) is stored as the bag's custom data
         ``fodiff.scenario``, so that the bag can be read back without knowing the scenario.
+        With ``discover_new`` false only ``topics`` are recorded.
         """
         super().__init__("fodiff_recorder", **kwargs)
         self.path = Path(path)
@@ -63,8 +66,9 @@ class RecorderNode(Node):
         self._raw_subscriptions: list[Any] = []
         for topic in (topics or {}).values():
             self._record(topic.name, topic.type_name, with_depth(topic.qos, RECORDER_DEPTH))
-        self.discover()
-        self.create_timer(DISCOVERY_PERIOD, self.discover)
+        if discover_new:
+            self.discover()
+            self.create_timer(DISCOVERY_PERIOD, self.discover)
 
     def discover(self) -> None:
         """Subscribe to every topic not yet recorded."""
