@@ -125,7 +125,8 @@ def field_snapshot(message: Message, nx: int, ny: int, dt: float) -> FieldSnapsh
     """Field snapshot of a FieldState from a grid of ``nx`` x ``ny`` subdivisions.
 
     Raises:
-        MessageError: another grid, a wrong number of values, or a non-finite value.
+        MessageError: another grid, a wrong number of values, or a non-finite value (in
+            the concentrations or the metrics).
     """
     if (message.nx, message.ny) != (nx, ny):
         raise MessageError(f"FieldState grid {message.nx}x{message.ny}; expected {nx}x{ny}")
@@ -142,11 +143,11 @@ def field_snapshot(message: Message, nx: int, ny: int, dt: float) -> FieldSnapsh
         nx=nx,
         ny=ny,
         sensors=frozen_array(sensors),
-        amount=message.amount,
-        l2_norm_nodal=message.l2_norm_nodal,
-        l2_norm=message.l2_norm,
-        peak=message.peak,
-        wasted=message.wasted,
+        amount=_finite(message.amount, "amount"),
+        l2_norm_nodal=_finite(message.l2_norm_nodal, "l2_norm_nodal"),
+        l2_norm=_finite(message.l2_norm, "l2_norm"),
+        peak=_finite(message.peak, "peak"),
+        wasted=_finite(message.wasted, "wasted"),
     )
 
 

@@ -26,15 +26,20 @@ def load_scenario(source: str | Path) -> Scenario:
     """Return the preset named ``source``, or the scenario in the YAML file at ``source``.
 
     Raises:
-        ParameterError: the file is not a parameter file, or a key is unknown, of the wrong
-            type or out of range (the message names the dotted key).
+        ParameterError: the file is not YAML or not a parameter file, or a key is unknown,
+            of the wrong type or out of range (the message names the dotted key).
         FileNotFoundError: ``source`` is neither a preset nor an existing file.
     """
     if isinstance(source, str) and source in PRESETS:
         return preset(source)
     path = Path(source)
-    with path.open(encoding="utf-8") as stream:
-        document = yaml.safe_load(stream)
+    if path.is_dir():
+        raise ParameterError(f"{path} is a folder, not a parameter file")
+    try:
+        with path.open(encoding="utf-8") as stream:
+            document = yaml.safe_load(stream)
+    except (yaml.YAMLError, UnicodeDecodeError) as err:
+        raise ParameterError(f"{path} is not a YAML parameter file: {err}") from err
     return Scenario.from_parameters(flat_parameters(document, str(path)))
 
 
