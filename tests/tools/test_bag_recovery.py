@@ -34,7 +34,9 @@ def test_the_recorder_closes_a_chunk_every_quarter_second_of_simulated_time(
     chunks = summary.chunk_indexes
     spans = [(chunk.message_end_time - chunk.message_start_time) * 1e-9 for chunk in chunks]
     assert len(chunks) >= recorded.scenario.run.duration / CHUNK_SECONDS
-    assert max(spans) <= CHUNK_SECONDS + 1e-9
+    # a chunk is closed every CHUNK_SECONDS of /clock; a message stamped a step ahead of the
+    # clock (a robot's next state) may stretch it a little, never to the 0.5 s a crash may lose
+    assert max(spans) < 2 * CHUNK_SECONDS
 
 
 def test_a_cut_bag_gives_its_complete_chunks_and_the_run_up_to_there(

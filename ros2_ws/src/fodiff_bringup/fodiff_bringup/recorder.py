@@ -5,11 +5,13 @@ the bytes as they came with the rosbags library (MCAP storage). New topics are p
 they appear; each is subscribed with its publisher's durability so transient-local topics
 deliver what was published before the match. Messages are stamped with simulated time (the
 latest /clock), which makes a bag replayable on simulated time and the same for any
-process layout. A bag is never overwritten.
+process layout (messages that carry a stamp are recorded at it). A bag is never
+overwritten.
 """
 
 from __future__ import annotations
 
+import struct
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -28,6 +30,20 @@ from rosgraph_msgs.msg import Clock
 
 from fodiff_bringup.bag_recovery import CHUNK_SECONDS
 
+# Types whose CDR starts with their stamp (a std_msgs/Header, or /clock's Time): the recorder
+# stamps them with it, so a bag's timestamps never depend on the order messages arrive in.
+STAMPED_TYPES = frozenset(
+    {
+        "fodiff_msgs/msg/FieldState",
+        "fodiff_msgs/msg/ActuatorState",
+        "fodiff_msgs/msg/SprayCommand",
+        "fodiff_msgs/msg/CoverageState",
+        "fodiff_msgs/msg/RunEvent",
+        "sensor_msgs/msg/Image",
+        "rosgraph_msgs/msg/Clock",
+    }
+)
+_STAMP = struct.Struct("iI")  # sec, nanosec after the 4-byte CDR encapsulation header
 DISCOVERY_PERIOD = 0.25  # wall seconds between looks for new topics
 RECORDER_DEPTH = 1000  # messages a subscription may hold while the recorder is busy
 SCENARIO_KEY = "fodiff.scenario"  # bag custom data: the run's scenario as a parameter file
@@ -60,6 +76,7 @@ class RecorderNode(Node):
         )
         self.writer.open()
         self.connections: dict[str, Connection] = {}
+        self.stamped: set[str] = set()  # topics recorded at their messages' own stamps
         self.skipped: set[str] = set()
         self.sim_time_ns = 0
         self._chunk_start_ns = 0  # simulated time the open MCAP chunk began at
@@ -92,6 +109,8 @@ class RecorderNode(Node):
         self.connections[topic] = self.writer.add_connection(
             topic, type_name, typestore=self.typestore
         )
+        if type_name in STAMPED_TYPES:
+            self.stamped.add(topic)
         on_message = self._on_clock if topic == CLOCK_TOPIC else self._on_message
         self._raw_subscriptions.append(
             self.create_subscription(
@@ -125,7 +144,12 @@ class RecorderNode(Node):
     def _on_message(self, topic: str, data: bytes) -> None:
         if self.writer is None:
             return  # closed: the run is over
-        self.writer.write(self.connections[topic], self.sim_time_ns, data)
+        timestamp = self.sim_time_ns
+        if topic in self.stamped and len(data) >= 4 + _STAMP.size:
+            order = "<" if data[1] == 1 else ">"  # CDR_LE or CDR_BE
+            sec, nanosec = struct.unpack_from(order + _STAMP.format, data, 4)
+            timestamp = max(0, sec * 1_000_000_000 + nanosec)
+        self.writer.write(self.connections[topic], timestamp, data)
 
     def recorded(self, topic: str) -> int:
         """Messages written so far on ``topic`` (a fully qualified name)."""
