@@ -2,9 +2,6 @@
 
 from __future__ import annotations
 
-import os
-import subprocess
-import sys
 from collections import defaultdict
 from pathlib import Path
 
@@ -14,7 +11,8 @@ from fodiff_bringup.report_inputs import stored_scenario
 from fodiff_core.scenario import scenario_yaml
 from fodiff_ros.graph import graph_topics
 from fodiff_ros.qos import LOCKSTEP
-from fodiff_testing.processes import SCRIPTS, run_script, stop
+from fodiff_testing.by_hand import run_graph_by_hand
+from fodiff_testing.processes import run_script
 from fodiff_testing.runs import assert_identical, headless, short
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
@@ -36,24 +34,7 @@ def test_nodes_started_one_by_one_with_record_give_the_bag_of_run_system(tmp_pat
     parameters = tmp_path / "scenario.yaml"
     parameters.write_text(scenario_yaml(scenario), encoding="utf-8")
     by_hand, launched = tmp_path / "by_hand", tmp_path / "launched"
-
-    def start(script: str, *args: str) -> subprocess.Popen[bytes]:
-        command = [sys.executable, str(SCRIPTS / script), *args]
-        return subprocess.Popen(command, env=dict(os.environ))
-
-    recorder = start("record.py", str(by_hand), "--scenario", str(parameters))
-    nodes = [
-        start("run_field.py", "--params", str(parameters), "--ros-args", "-p",
-              "lockstep.listeners:=1"),
-        start("run_coordinator.py", "--params", str(parameters)),
-        *(start("run_actuator.py", "--id", str(i), "--params", str(parameters)) for i in range(4)),
-    ]
-    try:
-        assert recorder.wait(timeout=WAIT) == 0
-        assert [node.wait(timeout=WAIT) for node in nodes] == [0] * 6
-    finally:
-        for process in [recorder, *nodes]:
-            stop(process)
+    assert run_graph_by_hand(parameters, by_hand, timeout=WAIT) == [0] * 7
     result = run_script(
         "run_system.py", "--processes", "--duration", str(scenario.run.duration),
         "--bag", str(launched), timeout=WAIT,
