@@ -81,9 +81,19 @@ class StepAssembler:
         gaps = self.spray_gaps.setdefault(event.robot_id, [])
         if event.kind is EventKind.LOST:
             gaps.append([event.step, math.inf])
+            # A robot killed while publishing may have reached this monitor with a spray
+            # the field never got: the steps recorded since are the field's, without it.
+            self.recorder.positions[event.step :, event.robot_id] = math.nan
+            self.recorder.spray_rates[event.step :, event.robot_id] = math.nan
         elif event.kind is EventKind.REJOINED and gaps:
             gaps[-1][1] = event.step
         self._record_ready()
+
+    def _died_after(self, robot_id: int, step: int) -> bool:
+        """Whether the field lost the robot right after ``step``: its last spray, of ``step``,
+        reached the field but may never reach this monitor (the robot died publishing it;
+        it was sent 2 lockstep timeouts before the loss, so it is not merely late)."""
+        return any(first == step + 1 for first, _ in self.spray_gaps.get(robot_id, ()))
 
     def _sprays(self, robot_id: int, step: int) -> bool:
         """Whether the field applied (so the monitor awaits) the robot's spray of ``step``."""
@@ -110,9 +120,10 @@ class StepAssembler:
                     cell.robot_id for cell in coverage.cells if self._sprays(cell.robot_id, step)
                 ]
                 commands = self.commands.get(step, {})
-                if not set(ids) <= set(commands):
+                missing = set(ids) - set(commands)
+                if missing and not all(self._died_after(i, step) for i in missing):
                     return
-                self.recorder.record(field, coverage, [commands[i] for i in ids])
+                self.recorder.record(field, coverage, [commands[i] for i in ids if i in commands])
             for parts in (self.fields, self.coverage, self.commands):
                 parts.pop(step, None)
             self.recorded = step
