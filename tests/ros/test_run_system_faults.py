@@ -57,6 +57,18 @@ def run_and_kill(bag: Path, victim: str) -> tuple[subprocess.CompletedProcess[st
     return run_and_act("run_system.py", arguments, "t =   1.0", kill), nodes
 
 
+def killed_run(
+    tmp_path: Path, victim: str, exit_code: int
+) -> tuple[subprocess.CompletedProcess[str], list[int], Path]:
+    """``run_and_kill`` into a new bag; checks the launcher's exit code and what it says."""
+    bag = tmp_path / "bag"
+    result, nodes = run_and_kill(bag, victim)
+    assert nodes, result.stderr
+    assert result.returncode == exit_code, result.stderr
+    assert f"run_system: {victim} ended early (killed by SIGKILL)" in result.stderr
+    return result, nodes, bag
+
+
 def table_times(stdout: str) -> list[float]:
     return [float(line.split()[0]) for line in stdout.splitlines()[1:] if line.strip()]
 
@@ -64,11 +76,7 @@ def table_times(stdout: str) -> list[float]:
 def test_run_system_goes_on_when_an_actuator_is_killed_and_names_the_lost_robot(
     tmp_path: Path,
 ) -> None:
-    bag = tmp_path / "bag"
-    result, nodes = run_and_kill(bag, "actuator_1")
-    assert nodes, result.stderr
-    assert result.returncode == 0, result.stderr
-    assert "actuator_1 ended early (killed by SIGKILL)" in result.stderr
+    result, _, bag = killed_run(tmp_path, "actuator_1", 0)
     assert "run_system: robot 1 lost at step" in result.stderr
     assert table_times(result.stdout) == [1.0, 2.0, 3.0]
     # the loss is in the bag, on the report's figures, and the bag gives the whole run
@@ -84,11 +92,7 @@ def test_run_system_goes_on_when_an_actuator_is_killed_and_names_the_lost_robot(
 
 
 def test_run_system_ends_with_code_1_when_the_field_is_killed(tmp_path: Path) -> None:
-    bag = tmp_path / "bag"
-    result, nodes = run_and_kill(bag, "field")
-    assert nodes, result.stderr
-    assert result.returncode == 1, result.stderr
-    assert "run_system: field ended early (killed by SIGKILL)" in result.stderr
+    result, nodes, bag = killed_run(tmp_path, "field", 1)
     assert "the run did not complete: steps 0.." in result.stderr
     # no row for a time that was not simulated
     times = table_times(result.stdout)

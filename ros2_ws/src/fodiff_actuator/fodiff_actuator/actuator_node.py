@@ -17,7 +17,7 @@ from typing import Any
 from fodiff_core.errors import ParameterError
 from fodiff_core.scenario import ParamSpec, Scenario
 from fodiff_core.system import ActuatorSnapshot, CoverageSnapshot, RejoinedActuator
-from fodiff_msgs.msg import ActuatorState, CoverageState, RunEvent, SprayCommand
+from fodiff_msgs.msg import ActuatorState, CoverageState, SprayCommand
 from fodiff_ros.convert import (
     actuator_state_msg,
     coverage_snapshot,
@@ -25,12 +25,11 @@ from fodiff_ros.convert import (
     step_nanoseconds,
 )
 from fodiff_ros.errors import MessageError
-from fodiff_ros.events import EventKind, RunEventData, run_event_data
+from fodiff_ros.events import EventKind, RunEventData
 from fodiff_ros.graph import (
     ACTUATOR_NODE,
     COORDINATOR_NODE,
     COVERAGE_STATE_TOPIC,
-    EVENTS_TOPIC,
     actuator_node,
     actuator_state_topic,
     spray_topic,
@@ -150,14 +149,7 @@ class ActuatorNode(LockstepNode):
             self.scenario.field.dt,
             self.robot_id,
         )
-        self.listen(
-            RunEvent,
-            EVENTS_TOPIC,
-            LOCKSTEP,
-            self._on_event,
-            run_event_data,
-            self.scenario.robots.count,
-        )
+        self.listen_events(self._on_event, self.scenario.robots.count)
         self.phase = Phase.CHECKING_ID
         self.watchdog(self._tick, self.timeout)
         if self.duplicate_check == 0:

@@ -17,14 +17,13 @@ from typing import Any
 
 from fodiff_core.scenario import ParamSpec
 from fodiff_core.system import FieldStep, SprayCommandData
-from fodiff_msgs.msg import FieldState, RunEvent, SprayCommand
+from fodiff_msgs.msg import FieldState, SprayCommand
 from fodiff_ros.convert import clock_msg, field_state_msg, spray_command_data, step_nanoseconds
 from fodiff_ros.errors import MessageError
-from fodiff_ros.events import EventKind, RunEventData, run_event_data
+from fodiff_ros.events import EventKind, RunEventData
 from fodiff_ros.graph import (
     CLOCK_TOPIC,
     COORDINATOR_NODE,
-    EVENTS_TOPIC,
     FIELD_IMAGE_TOPIC,
     FIELD_NODE,
     FIELD_STATE_TOPIC,
@@ -122,14 +121,7 @@ class FieldNode(LockstepNode):
                 spray_command_data,
                 robot_id,
             )
-        self.listen(
-            RunEvent,
-            EVENTS_TOPIC,
-            LOCKSTEP,
-            self._on_event,
-            run_event_data,
-            self.scenario.robots.count,
-        )
+        self.listen_events(self._on_event, self.scenario.robots.count)
         self.phase = Phase.DISCOVERING
         self._wall_start = 0.0
         self.paced_steps = 0  # steps held back to follow the wall clock

@@ -18,7 +18,7 @@ from fodiff_msgs.msg import RunEvent
 from rclpy.timer import Timer
 
 from fodiff_ros.errors import MessageError
-from fodiff_ros.events import NO_ROBOT, EventKind, RunEventData, run_event_msg
+from fodiff_ros.events import NO_ROBOT, EventKind, RunEventData, run_event_data, run_event_msg
 from fodiff_ros.graph import EVENTS_TOPIC
 from fodiff_ros.qos import LOCKSTEP
 from fodiff_ros.transport import TransportNode
@@ -89,6 +89,10 @@ class LockstepNode(TransportNode):
     def event_step(self) -> int:
         """The step this node is at (stamps its REFUSED events)."""
         return 0
+
+    def listen_events(self, handler: Callable[[RunEventData], None], robot_count: int) -> None:
+        """Call ``handler`` with every event on /events (a graph of ``robot_count`` robots)."""
+        self.listen(RunEvent, EVENTS_TOPIC, LOCKSTEP, handler, run_event_data, robot_count)
 
     def report_event(self, event: RunEventData) -> None:
         """Publish ``event`` on /events (and post it on the bus)."""
