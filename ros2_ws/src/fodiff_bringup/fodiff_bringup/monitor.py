@@ -28,6 +28,7 @@ from fodiff_ros.graph import (
     FIELD_NODE,
     FIELD_STATE_TOPIC,
     MONITOR_NODE,
+    actuator_node,
     spray_topic,
 )
 from fodiff_ros.qos import LOCKSTEP, with_depth
@@ -203,11 +204,14 @@ class MonitorNode(TransportNode):
                 self.steps.add_command,
                 spray_command_data,
                 robot_id,
+                writer=actuator_node(robot_id),
             )
 
     def _on_event(self, event: RunEventData) -> None:
         self.events.append(event)
         self.steps.add_event(event)
+        if event.kind is EventKind.LOST and event.node == FIELD_NODE:
+            self.release_writer(spray_topic(event.robot_id))  # a restart pins its own writer
 
     def _on_field(self, snapshot: FieldSnapshot) -> None:
         self.steps.add_field(snapshot)

@@ -35,6 +35,7 @@ from fodiff_ros.graph import (
     COVERAGE_MARKERS_TOPIC,
     COVERAGE_STATE_TOPIC,
     FIELD_STATE_TOPIC,
+    actuator_node,
     actuator_state_topic,
 )
 from fodiff_ros.lockstep_node import (
@@ -112,6 +113,7 @@ class CoordinatorNode(LockstepNode):
                 self._on_actuator,
                 actuator_snapshot,
                 robot_id,
+                writer=actuator_node(robot_id),
             )
         self.watchdog(self._tick, self.timeout)
 
@@ -223,6 +225,8 @@ class CoordinatorNode(LockstepNode):
             self.get_logger().error(f"robot {robot_id} {why}: declared lost, the run goes on")
             self.live.discard(robot_id)
             self.report_change(EventKind.LOST, robot_id, step, why)
+            # a restart pins its own writer; its announcement, held till now, comes in
+            self.release_writer(actuator_state_topic(robot_id))
             if robot_id in self.announced:
                 self._on_announcement(self.announced.pop(robot_id))
         if not self.live:

@@ -27,6 +27,7 @@ from fodiff_ros.graph import (
     FIELD_IMAGE_TOPIC,
     FIELD_NODE,
     FIELD_STATE_TOPIC,
+    actuator_node,
     spray_topic,
 )
 from fodiff_ros.lockstep_node import (
@@ -120,6 +121,7 @@ class FieldNode(LockstepNode):
                 self._on_spray,
                 spray_command_data,
                 robot_id,
+                writer=actuator_node(robot_id),
             )
         self.listen_events(self._on_event, self.scenario.robots.count)
         self.phase = Phase.DISCOVERING
@@ -216,6 +218,7 @@ class FieldNode(LockstepNode):
             self.live.discard(robot_id)
             self.sprays.pop(robot_id, None)
             self.report_change(EventKind.LOST, robot_id, self.core.step, why)
+            self.release_writer(spray_topic(robot_id))  # a restart pins its own writer
 
     def _on_event(self, event: RunEventData) -> None:
         """The coordinator lets a lost robot rejoin at a step: expect its sprays from then on."""

@@ -22,6 +22,7 @@ from rclpy.timer import Timer
 
 from fodiff_ros.errors import MessageError
 from fodiff_ros.local_bus import LocalBus
+from fodiff_ros.pinning import HELD, WriterPins
 from fodiff_ros.wire import decode, encode, type_name
 
 T = TypeVar("T")
@@ -41,6 +42,13 @@ class TransportNode(Node):
         self.rejected: Counter[str] = Counter()
         self.sent: Counter[str] = Counter()  # messages published, by topic
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.pins = WriterPins(self)  # the writers of the robots' topics (over DDS)
+        self._takes: dict[str, Callable[[bytes], None]] = {}  # topic -> its DDS message path
+
+    def destroy_node(self) -> None:
+        """Destroy the node and the hidden node of its pinned topics."""
+        self.pins.destroy()
+        super().destroy_node()
 
     def steady_timer(self, period: float, callback: Callable[[], None]) -> Timer:
         """A timer on wall time (unaffected by /clock)."""
@@ -78,24 +86,44 @@ class TransportNode(Node):
         handler: Callable[[T], None],
         convert: Callable[..., T],
         *args: Any,
+        writer: str | None = None,
     ) -> None:
         """Call ``handler`` with the snapshot of every message on ``topic``.
 
         With a bus, the snapshots are the publishers' own. Else each DDS message is taken
         as CDR bytes, decoded by ``fodiff_ros.wire`` and becomes ``convert(message, *args)``;
-        one that does not decode or convert is rejected and counted.
+        one that does not decode or convert is rejected and counted. With ``writer`` (a
+        node name) the topic is pinned to that node's writer (``fodiff_ros.pinning``):
+        messages of any other writer are refused and counted too.
         """
         if self.bus is not None:
             self.bus.subscribe(self.resolve_topic_name(topic), self.get_name(), handler)
             return
         name = type_name(message_type)
+        if writer is not None:
+            self.pins.watch(message_type, topic, qos, writer)
 
-        def on_message(data: bytes) -> None:
+        def take(data: bytes) -> None:
             snapshot = self.accept(topic, self._decoded, convert, data, name, *args)
             if snapshot is not None:
                 handler(snapshot)
 
+        def on_message(data: bytes) -> None:
+            refusal = None if writer is None else self.pins.refusal(topic, data)
+            if refusal is None:
+                take(data)
+            elif refusal != HELD:
+                self.reject(topic, MessageError(f"refused: {refusal}"))
+
+        self._takes[topic] = take
         self.create_subscription(message_type, topic, on_message, qos, raw=True)
+
+    def release_writer(self, topic: str) -> None:
+        """Unpin ``topic`` (its robot is lost); take what a restart of the robot sent so far."""
+        take = self._takes.get(topic)
+        for data in self.pins.release(topic):
+            if take is not None:
+                take(data)
 
     @staticmethod
     def _decoded(convert: Callable[..., T], data: bytes, name: str, *args: Any) -> T:
