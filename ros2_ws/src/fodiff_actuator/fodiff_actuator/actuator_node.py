@@ -94,6 +94,7 @@ class Phase(Enum):
     """Where the actuator is in the protocol."""
 
     CHECKING_ID = auto()  # looking for another actuator with the same robot id
+    AWAITING_RUN = auto()  # id checked; waiting for the coordinator and the states it kept
     JOINING = auto()  # announced to a run under way; waiting for the coordinator's rejoin step
     STEPPING = auto()  # announced; waiting for CoverageState(k)
     DONE = auto()
@@ -161,7 +162,7 @@ class ActuatorNode(LockstepNode):
     @property
     def announced(self) -> bool:
         """Whether the robot has announced itself (ActuatorState(0)) and may spray."""
-        return self.phase is not Phase.CHECKING_ID
+        return self.phase not in (Phase.CHECKING_ID, Phase.AWAITING_RUN)
 
     def _announce(self) -> None:
         # The field starts stepping once it has discovered every robot's spray publisher. A
@@ -247,7 +248,11 @@ class ActuatorNode(LockstepNode):
                     f"robot_id = {self.robot_id} is already used by another actuator node "
                     f"(two publishers on {self.state_topic}); allowed: one node per robot id",
                 )
-            elif self.waited() > self.duplicate_check and self._history_settled():
+            elif self.waited() > self.duplicate_check:
+                self.phase = Phase.AWAITING_RUN
+            return
+        if self.phase is Phase.AWAITING_RUN:
+            if self._history_settled():
                 self._announce()
             return
         # Before step 0 the field itself may wait startup_timeout for the other nodes.
