@@ -1,5 +1,6 @@
 """Bags that outlive their recorder: SIGTERM finishes the bag as Ctrl-C does (exit 130);
-after SIGKILL the complete chunks are read by report.py and repaired by bag_repair.py."""
+after SIGKILL the complete chunks are read by report.py and replay.py and repaired by
+bag_repair.py."""
 
 from __future__ import annotations
 
@@ -84,6 +85,10 @@ def test_after_sigkill_the_complete_chunks_are_read_reported_and_repaired(
     report = run_script("report.py", str(bag), "--out", str(tmp_path / "report"))
     assert report.returncode == 0, report.stderr
     assert f"recovered {len(recovered.records)} messages of the complete chunks" in report.stderr
+    # replay.py plays the cut bag's complete chunks and says so too
+    replay = run_script("replay.py", str(bag), "--rate", "0", "--topics", FIELD_STATE_TOPIC)
+    assert replay.returncode == 0, replay.stderr
+    assert "messages of the complete chunks, up to t = " in replay.stderr
     # bag_repair.py writes a finished bag holding the same run
     repaired = tmp_path / "repaired"
     repair = run_script("bag_repair.py", str(bag), str(repaired))

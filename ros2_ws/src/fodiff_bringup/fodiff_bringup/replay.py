@@ -215,8 +215,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     if options.rate < 0.0 or options.wait_timeout < 0.0:
         print("replay: --rate and --wait-timeout must be >= 0", file=sys.stderr)
         return EXIT_USAGE
-    if not (options.bag / "metadata.yaml").is_file():
-        print(f"replay: {options.bag} is not a bag folder (no metadata.yaml)", file=sys.stderr)
+    if not (options.bag / "metadata.yaml").is_file() and not any(options.bag.glob("*.mcap")):
+        print(
+            f"replay: {options.bag} is not a bag folder (no metadata.yaml, no .mcap)",
+            file=sys.stderr,
+        )
         return EXIT_USAGE
 
     def absolute(names: Sequence[str]) -> list[str]:
