@@ -72,13 +72,14 @@ def test_second_actuator_with_the_same_robot_id_stops(rclpy_context: Any) -> Non
     executor.add_node(watcher)
     first = subprocess.Popen(
         [sys.executable, str(SCRIPTS / "run_actuator.py"), "--id", "1",
-         "--params", str(STATIC_YAML), "--ros-args", "-p", "lockstep.startup_timeout:=60.0"],
+         "--params", str(STATIC_YAML), "--ros-args", "-p", "lockstep.startup_timeout:=60.0",
+         "-p", "duplicate_check:=0.0"],
         env=dict(os.environ),
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
     try:
-        # the first one passes its own duplicate check and announces itself: its spray topic
+        # the first one skips its own duplicate check and announces itself: its spray topic
         assert spin_until(
             executor, lambda: watcher.count_publishers(spray_topic(1)) == 1, timeout=60.0
         )

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from fodiff_core.driver import RunResult
+from fodiff_ros.events import RunEventData
 
 
 @dataclass
@@ -13,9 +14,11 @@ class Outcome:
 
     result: RunResult
     complete: bool  # every step of the scenario was recorded
-    failures: list[str] = field(default_factory=list)  # one line per node that failed
+    failures: list[str] = field(default_factory=list)  # field or coordinator failed
     wall_seconds: float = 0.0
     rejected: dict[str, int] = field(default_factory=dict)  # node -> malformed messages
+    events: list[RunEventData] = field(default_factory=list)  # robots lost, rejoined; refusals
+    robot_exits: list[str] = field(default_factory=list)  # actuators that ended early or failed
 
     @property
     def exit_code(self) -> int:

@@ -8,10 +8,12 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import signal
 import sys
 import time
 from collections.abc import Iterator, Sequence
 from pathlib import Path
+from types import FrameType
 from typing import TextIO
 
 from fodiff_core import driver
@@ -20,10 +22,16 @@ from fodiff_core.errors import ParameterError
 from fodiff_core.scenario import PRESETS, Scenario, load_scenario
 from fodiff_core.system import FieldSnapshot, check_sources_in_square
 from fodiff_ros.errors import TuningError
+from fodiff_ros.events import refusals, robot_changes
 from fodiff_ros.tuning import Tuning
 
 from fodiff_bringup.foxglove_server import LiveServer, ServeError, add_serve_options, serve_options
 from fodiff_bringup.outcome import Outcome
+
+
+def interrupt(signum: int, frame: FrameType | None) -> None:
+    """SIGTERM acts as Ctrl-C: the nodes are stopped and the bag finished (exit code 130)."""
+    raise KeyboardInterrupt
 
 
 def scenario_from_options(options: argparse.Namespace) -> Scenario:
@@ -232,6 +240,7 @@ def _run(
         f"{'on' if scenario.control.enabled else 'off'}, {scenario.n_steps} steps, {layout}",
         file=sys.stderr,
     )
+    previous = signal.signal(signal.SIGTERM, interrupt)
     try:
         if options.headless:
             outcome = Outcome(driver.run(scenario, progress=progress.headless), True)
@@ -240,10 +249,25 @@ def _run(
     except KeyboardInterrupt:
         print("\nrun_system: interrupted; every node stopped, the bag is closed", file=sys.stderr)
         return 130
+    finally:
+        signal.signal(signal.SIGTERM, previous)
     for failure in outcome.failures:
         print(f"run_system: {failure}", file=sys.stderr)
+    for line in outcome.robot_exits:
+        print(f"run_system: {line}", file=sys.stderr)
+    for event in robot_changes(outcome.events):
+        print(f"run_system: {event.describe(scenario.field.dt)}", file=sys.stderr)
+    for (node, topic), count in refusals(outcome.events).items():
+        print(f"run_system: {node} refused {count} message(s) on {topic}", file=sys.stderr)
     if not outcome.complete:
-        print("run_system: the run did not complete", file=sys.stderr)
+        last = outcome.result.n_steps
+        simulated = (
+            f"steps 0..{last} of {scenario.n_steps} were simulated "
+            f"(t <= {last * scenario.field.dt:.3f} s)"
+            if last >= 0
+            else "no step was simulated"
+        )
+        print(f"run_system: the run did not complete: {simulated}", file=sys.stderr)
     print(format_table(outcome.result))
     if outcome.wall_seconds:
         print(

@@ -60,12 +60,14 @@ class TopicTap(Node):
     def on_clock(self, time_ns: int) -> None:
         """The simulated time advanced to ``time_ns`` (called before the clock's ``take``)."""
 
-    def tap(self, topics: Mapping[str, Topic]) -> None:
-        """Subscribe at once to ``topics`` (name -> Topic), later to any other that appears."""
+    def tap(self, topics: Mapping[str, Topic], *, discover_new: bool = True) -> None:
+        """Subscribe at once to ``topics`` (name -> Topic), later to any other that appears
+        (unless ``discover_new`` is false)."""
         for topic in topics.values():
             self._subscribe(topic.name, topic.type_name, with_depth(topic.qos, TAP_DEPTH))
-        self.discover()
-        self.create_timer(DISCOVERY_PERIOD, self.discover)
+        if discover_new:
+            self.discover()
+            self.create_timer(DISCOVERY_PERIOD, self.discover)
 
     def discover(self) -> None:
         """Subscribe to every topic not yet tapped."""
