@@ -1,14 +1,16 @@
 """What the live Foxglove view costs the lockstep: the one-process run with and without it.
 
 The 6 s static scenario runs in one process as ``run_system.py`` runs it (monitor on
-field/state only), once plain and once with ``--foxglove``: the live view in the monitor's
-process and a WebSocket client in a process of its own (as the Foxglove app would be),
-subscribed to every channel, reading every frame. With the live view every topic has a DDS
-subscriber, so the nodes build and publish every message, as with ``--bag``: two more rows
-show that share of the cost, the run with ``--bag`` instead, and with ``--foxglove`` but no
-client connected. The layouts run interleaved (the machine is shared and noisy: compare the
-ratios, not the absolute numbers); the stepping time runs from FieldState(0) to
-FieldState(n) at the monitor. Target: with a client within 10% of the plain run.
+field/state only), plain and with ``--foxglove``: the live view in the monitor's process and
+a WebSocket client in a process of its own (as the Foxglove app would be), reading every
+frame, subscribed to what the shipped layout foxglove/fodiff.json shows (image, markers,
+field/state, the sprays), or to every channel. There the nodes build a message of a watched
+channel for the view at most every DISPLAY_PERIOD of wall time (and all of the last step);
+two more rows for comparison: ``--foxglove`` with no client, and ``--bag`` instead (every
+message built and published over DDS). The layouts run interleaved (the machine is shared
+and noisy: compare the ratios, not the absolute numbers); the stepping time runs from
+FieldState(0) to FieldState(n) at the monitor. Target: with a client within 10% of the plain
+run.
 
 Run from the repository root, inside the environment (``source scripts/env.sh``):
     python benchmarks/bench_foxglove.py [--repeat N]
@@ -25,6 +27,8 @@ import os
 import statistics
 import tempfile
 import time
+from collections.abc import Callable
+from functools import partial
 from multiprocessing.connection import Connection
 from pathlib import Path
 from typing import Any
@@ -37,18 +41,34 @@ from fodiff_bringup.live_view import served_topics
 from fodiff_core.scenario import Scenario, preset
 
 TARGET = 1.10  # with / without
+LAYOUT = Path(__file__).resolve().parents[1] / "foxglove" / "fodiff.json"
+LAYOUT_ROW = "--foxglove, layout's client"
+EVERY_ROW = "--foxglove, every channel"
 CLIENT_TIMEOUT = 60.0  # wall seconds the client may wait for the server to go
 
 
-async def _read_all(url: str, channels: int, report: Connection) -> None:
+def layout_topics(path: Path) -> set[str]:
+    """The topics the panels of the Foxglove layout at ``path`` show."""
+    topics: set[str] = set()
+    for config in json.loads(path.read_text(encoding="utf-8"))["configById"].values():
+        if "imageMode" in config:
+            topics.add(config["imageMode"]["imageTopic"])
+        topics.update(config.get("topics", {}))
+        topics.update(entry["value"].partition(".")[0] for entry in config.get("paths", []))
+    return topics
+
+
+async def _read(url: str, topics: set[str], report: Connection) -> None:
     frames = 0
     async with websockets.connect(url, subprotocols=["foxglove.sdk.v1"]) as socket:
-        advertised: dict[int, str] = {}
-        while len(advertised) < channels:
+        advertised: dict[str, int] = {}
+        while not topics <= set(advertised):
             text = json.loads(await socket.recv())
             if text["op"] == "advertise":
-                advertised.update({channel["id"]: channel["topic"] for channel in text["channels"]})
-        subscriptions = [{"id": i, "channelId": channel} for i, channel in enumerate(advertised)]
+                advertised.update({channel["topic"]: channel["id"] for channel in text["channels"]})
+        subscriptions = [
+            {"id": i, "channelId": advertised[topic]} for i, topic in enumerate(sorted(topics))
+        ]
         await socket.send(json.dumps({"op": "subscribe", "subscriptions": subscriptions}))
         report.send("subscribed")
         try:
@@ -60,9 +80,9 @@ async def _read_all(url: str, channels: int, report: Connection) -> None:
     report.send((frames, time.process_time()))
 
 
-def client(url: str, channels: int, report: Connection) -> None:
-    """A Foxglove client: subscribe to every channel, count the message frames until closed."""
-    asyncio.run(_read_all(url, channels, report))
+def client(url: str, topics: set[str], report: Connection) -> None:
+    """A Foxglove client: subscribe to ``topics``, count the message frames until closed."""
+    asyncio.run(_read(url, topics, report))
 
 
 def stepping(scenario: Scenario, **options: Any) -> float:
@@ -96,13 +116,13 @@ def unwatched(scenario: Scenario) -> tuple[float, int]:
         server.stop()
 
 
-def served(scenario: Scenario) -> tuple[float, int]:
-    """Stepping seconds of the run served live to a client, and the frames it received."""
-    topics = list(served_topics(scenario.robots.count))
-    server = LiveServer(ServeOptions(port=0), topics)
+def served(scenario: Scenario, topics: set[str]) -> tuple[float, int]:
+    """Stepping seconds of the run served live to a client watching ``topics``, and the
+    frames it received."""
+    server = LiveServer(ServeOptions(port=0), served_topics(scenario.robots.count))
     spawn = multiprocessing.get_context("spawn")  # no fork of a process with DDS threads
     ours, theirs = spawn.Pipe()
-    reader = spawn.Process(target=client, args=(server.url, len(topics), theirs))
+    reader = spawn.Process(target=client, args=(server.url, topics, theirs))
     reader.start()
     try:
         if not ours.poll(CLIENT_TIMEOUT) or ours.recv() != "subscribed":
@@ -111,7 +131,10 @@ def served(scenario: Scenario) -> tuple[float, int]:
     finally:
         server.stop()
     frames, client_cpu = ours.recv() if ours.poll(CLIENT_TIMEOUT) else (-1, 0.0)
-    print(f"bench_foxglove: the client took {client_cpu:.2f} s of CPU for {frames} frames")
+    print(
+        f"bench_foxglove: {len(topics)} channels watched: the client took {client_cpu:.2f} s "
+        f"of CPU for {frames} frames"
+    )
     reader.join(CLIENT_TIMEOUT)
     if reader.is_alive():
         reader.kill()  # ours, by its handle
@@ -125,11 +148,14 @@ def main() -> None:
     arguments = options.parse_args()
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     scenario = preset("static")
-    layouts = {
+    shown = layout_topics(LAYOUT)
+    every = {topic for topic, _ in served_topics(scenario.robots.count)}
+    layouts: dict[str, Callable[[Scenario], tuple[float, int]]] = {
         "one process": plain,
-        "--foxglove, a client": served,
-        "--bag instead": recorded,
+        LAYOUT_ROW: partial(served, topics=shown),
+        EVERY_ROW: partial(served, topics=every),
         "--foxglove, no client": unwatched,
+        "--bag instead": recorded,
     }
     runs: dict[str, list[tuple[float, int]]] = {name: [] for name in layouts}
     # Domains 1 to 9 (the tests take 10 to 232), a new one for every run, as bench_system.py.
@@ -142,17 +168,20 @@ def main() -> None:
         f"static: {scenario.n_steps} steps, {scenario.run.duration} s simulated, median of "
         f"{arguments.repeat} interleaved runs"
     )
-    print(f"{'layout':>22}  {'stepping s':>10}  {'x real time':>11}  {'/ plain':>7}  {'frames':>6}")
+    print(f"{'layout':>28}  {'stepping s':>10}  {'x real time':>11}  {'/ plain':>7}  {'frames':>6}")
     medians = {name: statistics.median(seconds for seconds, _ in runs[name]) for name in runs}
     for name, results in runs.items():
         frames = min(count for _, count in results)  # of the client, the fewest of the runs
         print(
-            f"{name:>22}  {medians[name]:10.2f}  {scenario.run.duration / medians[name]:11.2f}  "
+            f"{name:>28}  {medians[name]:10.2f}  {scenario.run.duration / medians[name]:11.2f}  "
             f"{medians[name] / medians['one process']:7.2f}  {frames:6d}"
         )
-    ratio = medians["--foxglove, a client"] / medians["one process"]
-    verdict = "met" if ratio <= TARGET else "missed"
-    print(f"with / without: {ratio:.2f} (target {TARGET:.2f}: {verdict})")
+    ratios = [medians[row] / medians["one process"] for row in (LAYOUT_ROW, EVERY_ROW)]
+    verdicts = ["met" if ratio <= TARGET else "missed" for ratio in ratios]
+    print(
+        f"with / without (target {TARGET:.2f}): the layout's {len(shown)} channels "
+        f"{ratios[0]:.2f} ({verdicts[0]}), every channel {ratios[1]:.2f} ({verdicts[1]})"
+    )
 
 
 if __name__ == "__main__":

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from fodiff_bringup.bag import records
+from fodiff_bringup.live_view import DISPLAY_PERIOD
 from fodiff_coordinator.markers import TRAIL_EVERY
 from fodiff_ros.graph import (
     CLOCK_TOPIC,
@@ -57,10 +58,11 @@ def bag_fields(bag: Path) -> dict[int, object]:
 
 
 def assert_same_field_states(
-    session: Session, bag: Path, last_step: int, *, on_clock: bool = True
+    session: Session, bag: Path, last_step: int, *, on_clock: bool = True, at_least: int = 100
 ) -> None:
-    """The served FieldStates come in step order up to ``last_step``, each equal to the bag's
-    message of its step (a client that falls behind may miss some: the server drops them).
+    """The served FieldStates come in step order up to ``last_step``, at least ``at_least`` of
+    them, each equal to the bag's message of its step (a client that falls behind may miss
+    some: the server drops them).
 
     With ``on_clock`` each was logged at the latest /clock, at most one step older than it
     (a tap that joins a running graph gets the transient-local history as a burst, logged
@@ -73,7 +75,7 @@ def assert_same_field_states(
         for time_ns, data in session.messages[FIELD_STATE_TOPIC]
     ]
     steps = [message.step for _, message in served]
-    assert len(steps) >= 100, steps
+    assert len(steps) >= at_least, steps
     assert steps == sorted(set(steps))
     assert steps[-1] == last_step
     for time_ns, message in served:
@@ -113,9 +115,18 @@ def listening_port() -> Iterator[int]:
         yield held.getsockname()[1]
 
 
-@pytest.mark.parametrize("layout", [[], ["--processes"]], ids=["one process", "processes"])
+# One process: at most one FieldState every DISPLAY_PERIOD of the 2 s of wall time the run
+# is paced to (half of that on a busy machine), and the last; processes: every one.
+DISPLAYED = int(SERVED_DURATION / DISPLAY_PERIOD / 2)
+
+
+@pytest.mark.parametrize(
+    ("layout", "at_least"),
+    [([], DISPLAYED), (["--processes"], 100)],
+    ids=["one process", "processes"],
+)
 def test_run_system_serves_every_topic_live_with_the_values_of_its_bag(
-    tmp_path: Path, layout: list[str]
+    tmp_path: Path, layout: list[str], at_least: int
 ) -> None:
     bag = tmp_path / "bag"
     script = ServingScript(
@@ -130,7 +141,9 @@ def test_run_system_serves_every_topic_live_with_the_values_of_its_bag(
     assert script.process.returncode == 0, "".join(script.stderr)
     assert "time" in session.server_info["capabilities"]
     assert_advertises_the_bags_channels(session, bag)
-    assert_same_field_states(session, bag, last_step=500)
+    assert_same_field_states(session, bag, last_step=500, at_least=at_least)
+    if not layout:
+        assert len(session.messages[FIELD_STATE_TOPIC]) < 501 / 2  # at the display rate
     # the app's clock: the simulated time, step by step up to the end of the run
     assert session.times == sorted(set(session.times))
     assert all(time_ns % 4_000_000 == 0 for time_ns in session.times)  # dt = 4 ms

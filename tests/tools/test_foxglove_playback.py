@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from types import SimpleNamespace
 
 from fodiff_bringup.foxglove_replay import PlaybackControl, play_from
 from foxglove.websocket import PlaybackCommand, PlaybackStatus
@@ -23,7 +24,7 @@ class Request:
 def test_playback_waits_for_the_first_subscription_then_plays() -> None:
     control = PlaybackControl(START, END, speed=1.0)
     assert not control.playing
-    control.on_subscribe(None, None)  # type: ignore[arg-type]
+    control.on_subscribe(None, SimpleNamespace(topic="/clock"))  # type: ignore[arg-type]
     assert control.playing
     assert control.state("").status == PlaybackStatus.Playing
 

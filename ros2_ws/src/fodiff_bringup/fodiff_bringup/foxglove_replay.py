@@ -22,11 +22,10 @@ from foxglove.websocket import (
     PlaybackControlRequest,
     PlaybackState,
     PlaybackStatus,
-    ServerListener,
 )
 
 from fodiff_bringup.bag import records, topic_types
-from fodiff_bringup.foxglove_server import LiveServer, ServeError, ServeOptions
+from fodiff_bringup.foxglove_server import LiveServer, ServeError, ServeOptions, Subscriptions
 
 EXIT_USAGE = 2
 EXIT_INTERRUPTED = 130
@@ -41,10 +40,11 @@ def time_range(path: Path) -> tuple[int, int]:
     return (min(stamps), max(stamps)) if stamps else (0, 0)
 
 
-class PlaybackControl(ServerListener):
+class PlaybackControl(Subscriptions):
     """The playback state, set by the clients' requests (server thread), read by the player."""
 
     def __init__(self, start_ns: int, end_ns: int, speed: float) -> None:
+        super().__init__()
         self.start_ns, self.end_ns = start_ns, end_ns
         self.lock = threading.Lock()
         self.playing = False
@@ -55,6 +55,7 @@ class PlaybackControl(ServerListener):
 
     def on_subscribe(self, client: Client, channel: ChannelView) -> None:
         """The first subscription starts the playback."""
+        super().on_subscribe(client, channel)
         with self.lock:
             if not self.ended and self.position_ns == self.start_ns:
                 self.playing = True

@@ -12,14 +12,23 @@ which makes the app show a playback bar (``playbackControl``).
 from __future__ import annotations
 
 import argparse
+import threading
 import time
+from collections import Counter
 from collections.abc import Iterable
 from dataclasses import dataclass
 
 import foxglove
 from fodiff_ros.wire import fodiff_typestore
 from foxglove import Channel, Context, Schema
-from foxglove.websocket import Capability, PlaybackState, ServerListener, WebSocketServer
+from foxglove.websocket import (
+    Capability,
+    ChannelView,
+    Client,
+    PlaybackState,
+    ServerListener,
+    WebSocketServer,
+)
 
 DEFAULT_HOST = "127.0.0.1"  # this machine only: the server has no authentication
 DEFAULT_PORT = 8765  # Foxglove's default for ws://localhost:8765
@@ -84,6 +93,32 @@ def serve_options(options: argparse.Namespace) -> ServeOptions | None:
     return ServeOptions(options.foxglove_host, options.foxglove_port)
 
 
+class Subscriptions(ServerListener):
+    """The channels the clients subscribe to, kept from the server's callbacks (its thread).
+
+    :attr:`topics` is replaced whole on every change, so the graph's thread reads it without
+    a lock (a set's membership test, about as cheap as checking a DDS publisher's matches).
+    """
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._clients: Counter[str] = Counter()  # topic -> subscribed clients
+        self.topics: frozenset[str] = frozenset()
+
+    def on_subscribe(self, client: Client, channel: ChannelView) -> None:
+        """A client subscribed to ``channel``."""
+        with self._lock:
+            self._clients[channel.topic] += 1
+            self.topics = frozenset(self._clients)
+
+    def on_unsubscribe(self, client: Client, channel: ChannelView) -> None:
+        """A client unsubscribed from ``channel`` or disconnected."""
+        with self._lock:
+            self._clients[channel.topic] -= 1
+            self._clients = +self._clients  # drops the topics nobody watches any longer
+            self.topics = frozenset(self._clients)
+
+
 class LiveServer:
     """One Foxglove WebSocket server with a channel per topic, in its own SDK context."""
 
@@ -93,7 +128,7 @@ class LiveServer:
         topics: Iterable[tuple[str, str]] = (),
         *,
         playback_range: tuple[int, int] | None = None,
-        listener: ServerListener | None = None,
+        listener: Subscriptions | None = None,
     ) -> None:
         """Start listening.
 
@@ -105,7 +140,8 @@ class LiveServer:
                 known before telling anyone the address.
             playback_range: First and last simulated time of a bag in ns; announced to the
                 clients, with the playback-control capability (``listener`` handles it).
-            listener: Callbacks for the clients' requests.
+            listener: Callbacks for the clients' requests (default: only the
+                subscriptions are kept).
 
         Raises:
             ServeError: the port is in use, the host unknown or not an address of this machine.
@@ -114,13 +150,15 @@ class LiveServer:
             raise ServeError(f"port {options.port} is out of range (0 to 65535)")
         self.context = Context()
         self.channels: dict[str, Channel] = {}
+        self.subscriptions = Subscriptions() if listener is None else listener
+        self.logged: Counter[str] = Counter()  # topic -> messages logged
         try:
             self.server: WebSocketServer = foxglove.start_server(
                 name="fodiff",
                 host=options.host,
                 port=options.port,
                 capabilities=[Capability.Time],
-                server_listener=listener,
+                server_listener=self.subscriptions,
                 context=self.context,
                 playback_time_range=playback_range,
                 message_backlog_size=BACKLOG,
@@ -153,9 +191,19 @@ class LiveServer:
             topic, schema=schema, message_encoding=MESSAGE_ENCODING, context=self.context
         )
 
+    def watched(self, topic: str) -> bool:
+        """True while some client is subscribed to ``topic``."""
+        return topic in self.subscriptions.topics
+
+    @property
+    def watching(self) -> bool:
+        """True while some client is subscribed to some channel."""
+        return bool(self.subscriptions.topics)
+
     def log(self, topic: str, data: bytes, time_ns: int) -> None:
         """Send one message's CDR bytes to the clients subscribed to ``topic``."""
         self.channels[topic].log(data, log_time=time_ns)
+        self.logged[topic] += 1
 
     def broadcast_time(self, time_ns: int) -> None:
         """Tell the clients the current (simulated) time, at most once every TIME_PERIOD."""

@@ -33,6 +33,7 @@ from fodiff_core.scenario import Scenario, scenario_yaml
 from fodiff_core.system import FieldSnapshot
 from fodiff_field import field_node
 from fodiff_ros.cli import ROS_ARGS
+from fodiff_ros.convert import step_nanoseconds
 from fodiff_ros.executors import make_executor
 from fodiff_ros.graph import graph_topics, node_names
 from fodiff_ros.local_bus import LocalBus
@@ -134,7 +135,13 @@ class _Session:
         )
         self.live = (
             self.add(
-                LiveViewNode(live, graph_topics(scenario.robots.count), context=self.context)
+                LiveViewNode(
+                    live,
+                    graph_topics(scenario.robots.count),
+                    bus=self.bus,
+                    final_ns=(scenario.n_steps - 1) * step_nanoseconds(scenario.field.dt),
+                    context=self.context,
+                )
             )
             if live
             else None
@@ -142,8 +149,9 @@ class _Session:
 
     @property
     def listeners(self) -> int:
-        """Subscribers of field/state this session adds (the field waits for them)."""
-        return 1 + int(self.recorder is not None) + int(self.live is not None)
+        """Subscribers of field/state this session adds (the field waits for them; not the
+        live view, which subscribes only while a client watches)."""
+        return 1 + int(self.recorder is not None)
 
     def add(self, node: Any) -> Any:
         self.nodes.append(node)
@@ -183,7 +191,7 @@ class _Session:
 
     def drain_recorder(self, graph: Sequence[LockstepNode]) -> None:
         """Spin until the recorder and the live view hold every lockstep message ``graph``
-        sent (bounded).
+        sent on the topics they subscribe to (bounded).
 
         On the bus the nodes run ahead of their DDS deliveries. Those are taken in
         publishing order, so once the last lockstep messages are in, every earlier message
@@ -195,7 +203,10 @@ class _Session:
         sent: Counter[str] = sum((node.sent for node in graph), Counter())
         self.spin_until(
             lambda: all(
-                tap.taken[topic] >= count for tap in taps for topic, count in sent.items()
+                tap.taken[topic] >= count
+                for tap in taps
+                for topic, count in sent.items()
+                if topic in tap.subscribed
             ),
             time.monotonic() + MONITOR_GRACE,
         )

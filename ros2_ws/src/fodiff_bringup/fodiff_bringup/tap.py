@@ -5,7 +5,9 @@ Foxglove view both subscribe with ``raw=True`` and hand on the bytes as they cam
 decoding them. New topics are picked up as they appear; each is subscribed with its
 publisher's durability so transient-local topics deliver what was published before the match.
 Every message is stamped with the latest ``/clock`` (simulated time), which makes what a tap
-writes the same for any process layout.
+writes the same for any process layout. A tap subscribes to the topics it :meth:`wants`
+(the recorder: all; the live view: those a client watches), looked at again every
+DISCOVERY_PERIOD, and leaves those it no longer wants.
 """
 
 from __future__ import annotations
@@ -21,9 +23,10 @@ from fodiff_ros.wire import fodiff_typestore
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from rclpy.serialization import deserialize_message
+from rclpy.subscription import Subscription
 from rosgraph_msgs.msg import Clock
 
-DISCOVERY_PERIOD = 0.25  # wall seconds between looks for new topics
+DISCOVERY_PERIOD = 0.25  # wall seconds between looks for new topics and wanted ones
 TAP_DEPTH = 1000  # messages a subscription may hold while the tap is busy
 
 
@@ -31,18 +34,18 @@ class TopicTap(Node):
     """Raw subscriptions to the graph's topics; subclasses say where the bytes go.
 
     A subclass sets up its output, then calls :meth:`tap` with the topics it knows already;
-    :meth:`open_topic` is called once per topic before its first message, :meth:`take` with
-    every message, :meth:`on_clock` with every new simulated time.
+    :meth:`open_topic` is called once per topic as it is found, :meth:`take` with every
+    message, :meth:`on_clock` with every new simulated time.
     """
 
     def __init__(self, name: str, **kwargs: Any) -> None:
         super().__init__(name, **kwargs)
         self.typestore = fodiff_typestore()
-        self.tapped: set[str] = set()
+        self.found: dict[str, tuple[str, QoSProfile]] = {}  # topic -> its type and QoS
         self.skipped: set[str] = set()
         self.sim_time_ns = 0
         self.taken: Counter[str] = Counter()  # topic -> messages handed to the output
-        self._raw_subscriptions: list[Any] = []
+        self.subscribed: dict[str, Subscription[Any]] = {}  # topic -> its raw subscription
 
     @property
     def active(self) -> bool:
@@ -60,19 +63,33 @@ class TopicTap(Node):
     def on_clock(self, time_ns: int) -> None:
         """The simulated time advanced to ``time_ns`` (called before the clock's ``take``)."""
 
+    def wants(self, topic: str) -> bool:
+        """True if the tap is to subscribe to ``topic`` (a found one) now."""
+        return True
+
     def tap(self, topics: Mapping[str, Topic]) -> None:
-        """Subscribe at once to ``topics`` (name -> Topic), later to any other that appears."""
+        """Find ``topics`` (name -> Topic) at once, later any other that appears; subscribe to
+        those wanted."""
         for topic in topics.values():
-            self._subscribe(topic.name, topic.type_name, with_depth(topic.qos, TAP_DEPTH))
+            self._find(topic.name, topic.type_name, with_depth(topic.qos, TAP_DEPTH))
         self.discover()
         self.create_timer(DISCOVERY_PERIOD, self.discover)
 
     def discover(self) -> None:
-        """Subscribe to every topic not yet tapped."""
+        """Find the topics that appeared; subscribe to the wanted ones, leave the others."""
         if not self.active:
             return
+        self._find_new()
+        for topic, (type_name, qos) in self.found.items():
+            wanted = self.wants(topic)
+            if wanted and topic not in self.subscribed:
+                self._subscribe(topic, type_name, qos)
+            elif not wanted and topic in self.subscribed:
+                self.destroy_subscription(self.subscribed.pop(topic))
+
+    def _find_new(self) -> None:
         for topic, types in self.get_topic_names_and_types():
-            if topic in self.tapped or topic in self.skipped:
+            if topic in self.found or topic in self.skipped:
                 continue
             type_name = types[0]
             if type_name not in self.typestore.types:
@@ -82,20 +99,20 @@ class TopicTap(Node):
             qos = matching_qos(self, topic, depth=TAP_DEPTH)
             if qos is None:
                 continue  # only subscribers so far: the offered QoS is unknown yet
-            self._subscribe(topic, type_name, qos)
+            self._find(topic, type_name, qos)
+
+    def _find(self, topic: str, type_name: str, qos: QoSProfile) -> None:
+        self.open_topic(topic, type_name)
+        self.found[topic] = (type_name, qos)
 
     def _subscribe(self, topic: str, type_name: str, qos: QoSProfile) -> None:
-        self.open_topic(topic, type_name)
-        self.tapped.add(topic)
         on_message = self._on_clock if topic == CLOCK_TOPIC else self._on_message
-        self._raw_subscriptions.append(
-            self.create_subscription(
-                message_class(type_name),
-                topic,
-                lambda data: on_message(topic, data),
-                qos,
-                raw=True,
-            )
+        self.subscribed[topic] = self.create_subscription(
+            message_class(type_name),
+            topic,
+            lambda data: on_message(topic, data),
+            qos,
+            raw=True,
         )
 
     def _on_clock(self, topic: str, data: bytes) -> None:

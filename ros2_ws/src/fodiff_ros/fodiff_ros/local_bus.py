@@ -12,13 +12,16 @@ Deliveries are queued and run as executor tasks, a batch at a time, so a handler
 publishes never nests inside another and timers and signals still get their turn between
 batches. An exception in a handler stops the bus and is kept in :attr:`LocalBus.failure`
 for the spinning code to raise (rclpy's EventsExecutor crashes on a task that raises).
+
+A bus may have a :class:`Viewer` (the live Foxglove view): the nodes build the message of a
+topic for it when it asks for one, and hand it over as they would publish it.
 """
 
 from __future__ import annotations
 
 from collections import defaultdict, deque
 from collections.abc import Callable
-from typing import Any
+from typing import Any, Protocol
 
 from rclpy.context import Context
 from rclpy.node import Node
@@ -28,6 +31,18 @@ Handler = Callable[[Any], None]
 # Deliveries run per executor turn before the others (timers, DDS, signals) get theirs:
 # about ten lockstep steps.
 BATCH = 200
+
+
+class Viewer(Protocol):
+    """Takes messages of this process's nodes when it wants them (see ``TransportNode``)."""
+
+    def wants_message(self, topic: str) -> bool:
+        """True if the message about to be sent on ``topic`` is to be built and shown."""
+        ...
+
+    def show(self, topic: str, message: Any) -> None:
+        """The message of ``topic`` (rosbags' or rclpy's), built because it was wanted."""
+        ...
 
 
 class LocalBus(Node):
@@ -44,6 +59,7 @@ class LocalBus(Node):
         self._queue: deque[tuple[list[Handler], Any]] = deque()
         self._scheduled = False
         self.failure: Exception | None = None
+        self.viewer: Viewer | None = None
 
     def subscribe(self, topic: str, node_name: str, handler: Handler) -> None:
         """Call ``handler(snapshot)`` for every snapshot posted on ``topic`` (a resolved name)."""

@@ -50,22 +50,31 @@ class TransportNode(Node):
         """Publish the message ``build()`` makes of ``snapshot``, and post the snapshot on the bus.
 
         With a bus the nodes of this process take the snapshot, so the message is built and
-        published only when a subscriber over DDS (a recorder, another process) is matched:
-        building it costs more than the numerics of some nodes' steps.
+        published only when a subscriber over DDS (a recorder, another process) is matched
+        or the bus's viewer wants it: building it costs more than the numerics of some
+        nodes' steps.
         """
         if self.bus is None:
-            self._publish(publisher, build)
+            self._publish(publisher, build())
         else:
             self.publish_watched(publisher, build)
             self.bus.post(publisher.topic_name, snapshot)
 
     def publish_watched(self, publisher: Publisher[Any], build: Callable[[], Any]) -> None:
-        """Publish ``build()`` if some subscriber is matched (a cheap check)."""
-        if publisher.get_subscription_count() > 0:
-            self._publish(publisher, build)
-
-    def _publish(self, publisher: Publisher[Any], build: Callable[[], Any]) -> None:
+        """Publish ``build()`` if some subscriber is matched (a cheap check); show it to the
+        bus's viewer if that wants it."""
+        subscribed = publisher.get_subscription_count() > 0
+        viewer = None if self.bus is None else self.bus.viewer
+        shown = viewer is not None and viewer.wants_message(publisher.topic_name)
+        if not (subscribed or shown):
+            return
         message = build()
+        if subscribed:
+            self._publish(publisher, message)
+        if viewer is not None and shown:
+            viewer.show(publisher.topic_name, message)
+
+    def _publish(self, publisher: Publisher[Any], message: Any) -> None:
         # rosbags' message objects (the lockstep messages) go out as CDR bytes
         publisher.publish(message if isinstance(message, publisher.msg_type) else encode(message))
         self.sent[publisher.topic_name] += 1
