@@ -9,8 +9,9 @@ channel for the view at most every DISPLAY_PERIOD of wall time (and all of the l
 two more rows for comparison: ``--foxglove`` with no client, and ``--bag`` instead (every
 message built and published over DDS). The layouts run interleaved (the machine is shared
 and noisy: compare the ratios, not the absolute numbers); the stepping time runs from
-FieldState(0) to FieldState(n) at the monitor. Target: with a client within 10% of the plain
-run.
+FieldState(0) to FieldState(n) at the monitor, and the CPU seconds this process spent
+meanwhile (less disturbed by the other processes of the machine). Target: with a client
+within 10% of the plain run.
 
 Run from the repository root, inside the environment (``source scripts/env.sh``):
     python benchmarks/bench_foxglove.py [--repeat N]
@@ -31,7 +32,7 @@ from collections.abc import Callable
 from functools import partial
 from multiprocessing.connection import Connection
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import websockets
 from bench_system import StepClock
@@ -39,6 +40,7 @@ from fodiff_bringup.foxglove_server import LiveServer, ServeOptions
 from fodiff_bringup.launch import run_in_process
 from fodiff_bringup.live_view import served_topics
 from fodiff_core.scenario import Scenario, preset
+from fodiff_core.system import FieldSnapshot
 
 TARGET = 1.10  # with / without
 LAYOUT = Path(__file__).resolve().parents[1] / "foxglove" / "fodiff.json"
@@ -85,38 +87,61 @@ def client(url: str, topics: set[str], report: Connection) -> None:
     asyncio.run(_read(url, topics, report))
 
 
-def stepping(scenario: Scenario, **options: Any) -> float:
-    """Stepping seconds of the one-process run with ``options`` (of ``run_in_process``)."""
-    clock = StepClock(scenario.n_steps)
+class Run(NamedTuple):
+    """One run: stepping seconds (wall), this process's CPU seconds meanwhile (every thread:
+    the executor's, DDS's, the server's), and the frames the client received."""
+
+    seconds: float
+    cpu: float
+    frames: int = 0
+
+
+class CpuStepClock(StepClock):
+    """A StepClock that also notes this process's CPU time at both ends."""
+
+    def __init__(self, n_steps: int) -> None:
+        super().__init__(n_steps)
+        self.cpu: list[float] = []
+
+    def __call__(self, snapshot: FieldSnapshot) -> None:
+        first = snapshot.step == 0 and not self.cpu
+        if first or (snapshot.step == self.n_steps and len(self.cpu) == 1):
+            self.cpu.append(time.process_time())
+        super().__call__(snapshot)
+
+
+def stepping(scenario: Scenario, **options: Any) -> Run:
+    """The stepping of the one-process run with ``options`` (of ``run_in_process``)."""
+    clock = CpuStepClock(scenario.n_steps)
     outcome = run_in_process(
         scenario, progress=clock, metrics_only=True, wall_timeout=300.0, **options
     )
     if not outcome.complete:
         raise RuntimeError(f"the run failed: {outcome.failures}")
-    return clock.stepping()
+    return Run(clock.stepping(), clock.cpu[-1] - clock.cpu[0])
 
 
-def plain(scenario: Scenario) -> tuple[float, int]:
-    """Stepping seconds of the run without the live view (and no frames served)."""
-    return stepping(scenario), 0
+def plain(scenario: Scenario) -> Run:
+    """The run without the live view."""
+    return stepping(scenario)
 
 
-def recorded(scenario: Scenario) -> tuple[float, int]:
-    """Stepping seconds of the run recorded to a bag instead."""
+def recorded(scenario: Scenario) -> Run:
+    """The run recorded to a bag instead."""
     with tempfile.TemporaryDirectory(prefix="fodiff-bench-") as scratch:
-        return stepping(scenario, bag=Path(scratch) / "bag"), 0
+        return stepping(scenario, bag=Path(scratch) / "bag")
 
 
-def unwatched(scenario: Scenario) -> tuple[float, int]:
-    """Stepping seconds of the run served live, no client connected."""
+def unwatched(scenario: Scenario) -> Run:
+    """The run served live, no client connected."""
     server = LiveServer(ServeOptions(port=0), served_topics(scenario.robots.count))
     try:
-        return stepping(scenario, live=server), 0
+        return stepping(scenario, live=server)
     finally:
         server.stop()
 
 
-def served(scenario: Scenario, topics: set[str]) -> tuple[float, int]:
+def served(scenario: Scenario, topics: set[str]) -> Run:
     """Stepping seconds of the run served live to a client watching ``topics``, and the
     frames it received."""
     server = LiveServer(ServeOptions(port=0), served_topics(scenario.robots.count))
@@ -127,7 +152,7 @@ def served(scenario: Scenario, topics: set[str]) -> tuple[float, int]:
     try:
         if not ours.poll(CLIENT_TIMEOUT) or ours.recv() != "subscribed":
             raise RuntimeError("the client did not subscribe")
-        seconds = stepping(scenario, live=server)
+        run = stepping(scenario, live=server)
     finally:
         server.stop()
     frames, client_cpu = ours.recv() if ours.poll(CLIENT_TIMEOUT) else (-1, 0.0)
@@ -138,7 +163,7 @@ def served(scenario: Scenario, topics: set[str]) -> tuple[float, int]:
     reader.join(CLIENT_TIMEOUT)
     if reader.is_alive():
         reader.kill()  # ours, by its handle
-    return seconds, frames
+    return run._replace(frames=frames)
 
 
 def main() -> None:
@@ -150,14 +175,14 @@ def main() -> None:
     scenario = preset("static")
     shown = layout_topics(LAYOUT)
     every = {topic for topic, _ in served_topics(scenario.robots.count)}
-    layouts: dict[str, Callable[[Scenario], tuple[float, int]]] = {
+    layouts: dict[str, Callable[[Scenario], Run]] = {
         "one process": plain,
         LAYOUT_ROW: partial(served, topics=shown),
         EVERY_ROW: partial(served, topics=every),
         "--foxglove, no client": unwatched,
         "--bag instead": recorded,
     }
-    runs: dict[str, list[tuple[float, int]]] = {name: [] for name in layouts}
+    runs: dict[str, list[Run]] = {name: [] for name in layouts}
     # Domains 1 to 9 (the tests take 10 to 232), a new one for every run, as bench_system.py.
     runs_started = itertools.count(os.getpid())
     for _ in range(arguments.repeat):
@@ -168,13 +193,18 @@ def main() -> None:
         f"static: {scenario.n_steps} steps, {scenario.run.duration} s simulated, median of "
         f"{arguments.repeat} interleaved runs"
     )
-    print(f"{'layout':>28}  {'stepping s':>10}  {'x real time':>11}  {'/ plain':>7}  {'frames':>6}")
-    medians = {name: statistics.median(seconds for seconds, _ in runs[name]) for name in runs}
+    print(
+        f"{'layout':>28}  {'stepping s':>10}  {'x real time':>11}  {'/ plain':>7}  "
+        f"{'CPU s':>6}  {'/ plain':>7}  {'frames':>6}"
+    )
+    medians = {name: statistics.median(run.seconds for run in runs[name]) for name in runs}
+    cpus = {name: statistics.median(run.cpu for run in runs[name]) for name in runs}
     for name, results in runs.items():
-        frames = min(count for _, count in results)  # of the client, the fewest of the runs
+        frames = min(run.frames for run in results)  # of the client, the fewest of the runs
         print(
             f"{name:>28}  {medians[name]:10.2f}  {scenario.run.duration / medians[name]:11.2f}  "
-            f"{medians[name] / medians['one process']:7.2f}  {frames:6d}"
+            f"{medians[name] / medians['one process']:7.2f}  {cpus[name]:6.2f}  "
+            f"{cpus[name] / cpus['one process']:7.2f}  {frames:6d}"
         )
     ratios = [medians[row] / medians["one process"] for row in (LAYOUT_ROW, EVERY_ROW)]
     verdicts = ["met" if ratio <= TARGET else "missed" for ratio in ratios]

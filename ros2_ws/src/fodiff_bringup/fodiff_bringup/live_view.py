@@ -116,12 +116,15 @@ class LiveViewNode(TopicTap):
         self.server.broadcast_time(time_ns)
 
     def wants_message(self, topic: str) -> bool:
-        """From the bus: True if a node is to build its message of ``topic`` for :meth:`show`."""
-        if topic == CLOCK_TOPIC and self.server.watching:
-            return True  # the time, for the clients and for the messages' log times
-        return self.server.watched(topic) and self.throttle.due(
-            topic, self.sim_time_ns, self.clock()
-        )
+        """From the bus: True if a node is to build its message of ``topic`` for :meth:`show`.
+
+        Asked for every message of every node (eleven a step): the common answers are quick.
+        """
+        watched = self.server.subscriptions.topics
+        if topic not in watched:
+            # the time while anything is watched, for the clients and the messages' log times
+            return topic == CLOCK_TOPIC and bool(watched)
+        return topic == CLOCK_TOPIC or self.throttle.due(topic, self.sim_time_ns, self.clock())
 
     def show(self, topic: str, message: Any) -> None:
         """From the bus: a message a node built because :meth:`wants_message` said so."""
