@@ -167,7 +167,7 @@ def served(scenario: Scenario, topics: set[str]) -> Run:
 
 
 def main() -> None:
-    """Run both ``--repeat`` times, interleaved; print the medians and the ratio."""
+    """Run every layout ``--repeat`` times, interleaved; print the medians and the ratios."""
     options = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     options.add_argument("--repeat", type=int, default=5, help="runs of each (default 5)")
     arguments = options.parse_args()
@@ -190,23 +190,37 @@ def main() -> None:
             os.environ["ROS_DOMAIN_ID"] = str(1 + next(runs_started) % 9)
             runs[name].append(layout(scenario))
     print(
-        f"static: {scenario.n_steps} steps, {scenario.run.duration} s simulated, median of "
-        f"{arguments.repeat} interleaved runs"
+        f"static: {scenario.n_steps} steps, {scenario.run.duration} s simulated, "
+        f"{arguments.repeat} interleaved rounds; / plain: the median of each round's ratio to "
+        "its plain run; best: the fastest run"
     )
     print(
-        f"{'layout':>28}  {'stepping s':>10}  {'x real time':>11}  {'/ plain':>7}  "
+        f"{'layout':>28}  {'stepping s':>10}  {'/ plain':>7}  {'best s':>6}  {'/ plain':>7}  "
         f"{'CPU s':>6}  {'/ plain':>7}  {'frames':>6}"
     )
-    medians = {name: statistics.median(run.seconds for run in runs[name]) for name in runs}
-    cpus = {name: statistics.median(run.cpu for run in runs[name]) for name in runs}
+    base = runs["one process"]
+
+    def paired(name: str, measure: Callable[[Run], float]) -> float:
+        pairs = zip(runs[name], base, strict=True)
+        return statistics.median(measure(run) / measure(plain_run) for run, plain_run in pairs)
+
+    def seconds(run: Run) -> float:
+        return run.seconds
+
+    def cpu(run: Run) -> float:
+        return run.cpu
+
+    best_plain = min(run.seconds for run in base)
     for name, results in runs.items():
         frames = min(run.frames for run in results)  # of the client, the fewest of the runs
+        best = min(run.seconds for run in results)
         print(
-            f"{name:>28}  {medians[name]:10.2f}  {scenario.run.duration / medians[name]:11.2f}  "
-            f"{medians[name] / medians['one process']:7.2f}  {cpus[name]:6.2f}  "
-            f"{cpus[name] / cpus['one process']:7.2f}  {frames:6d}"
+            f"{name:>28}  {statistics.median(map(seconds, results)):10.2f}  "
+            f"{paired(name, seconds):7.2f}  {best:6.2f}  {best / best_plain:7.2f}  "
+            f"{statistics.median(map(cpu, results)):6.2f}  {paired(name, cpu):7.2f}  "
+            f"{frames:6d}"
         )
-    ratios = [medians[row] / medians["one process"] for row in (LAYOUT_ROW, EVERY_ROW)]
+    ratios = [paired(row, seconds) for row in (LAYOUT_ROW, EVERY_ROW)]
     verdicts = ["met" if ratio <= TARGET else "missed" for ratio in ratios]
     print(
         f"with / without (target {TARGET:.2f}): the layout's {len(shown)} channels "

@@ -29,7 +29,9 @@ from rclpy.serialization import serialize_message
 from fodiff_bringup.foxglove_server import LiveServer
 from fodiff_bringup.tap import TopicTap
 
-DISPLAY_PERIOD = 1 / 30  # wall seconds between two messages of a channel fed from the bus
+# Wall seconds between two messages of a channel fed from the bus: 20 frames a second, as
+# often as the app is told the time (TIME_PERIOD); the markers and images cost 0.5-1.5 ms each.
+DISPLAY_PERIOD = 0.05
 
 
 def served_topics(robot_count: int) -> Iterator[tuple[str, str]]:
