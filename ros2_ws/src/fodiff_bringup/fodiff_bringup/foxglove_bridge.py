@@ -1,8 +1,9 @@
 """``foxglove_bridge``: serve a running graph's topics to the Foxglove app, until Ctrl-C.
 
 For a graph started by hand (``run_field.py``, ``run_coordinator.py``, ``run_actuator.py``),
-as ``run_system.py --foxglove`` does for its own: a live view node subscribes over DDS like a
-recorder, to the graph's topics at once and to any other as it appears.
+as ``run_system.py --foxglove --processes`` does for its own: a live view node advertises the
+graph's topics at once and any other as it appears, and subscribes over DDS to those a
+client watches.
 """
 
 from __future__ import annotations
