@@ -84,23 +84,25 @@ def test_over_dds_the_view_subscribes_while_watched_and_again_after_unsubscribin
         def matched(count: int) -> bool:
             return image.get_subscription_count() == count == clock.get_subscription_count()
 
-        def taken(count: int) -> bool:
+        def taken_beyond(count: int) -> bool:
             image.publish(Image())
-            return spin_until(executor, lambda: view.taken[FIELD_IMAGE_TOPIC] >= count, 1.0)
+            return spin_until(executor, lambda: view.taken[FIELD_IMAGE_TOPIC] > count, 1.0)
 
         assert set(graph_topics(0)) <= set(server.channels)  # advertised all the time
         assert not spin_until(executor, lambda: not matched(0), 1.0)  # nobody watches
         assert view.subscribed == {}
         watch(server, FIELD_IMAGE_TOPIC)
         assert spin_until(executor, lambda: matched(1), PROCESS_TIMEOUT)
-        assert spin_until(executor, lambda: taken(1), PROCESS_TIMEOUT)
+        assert spin_until(executor, lambda: taken_beyond(0), PROCESS_TIMEOUT)
         unwatch(server, FIELD_IMAGE_TOPIC)
         assert spin_until(executor, lambda: matched(0), PROCESS_TIMEOUT)
+        seen = view.taken[FIELD_IMAGE_TOPIC]
         image.publish(Image())  # nobody watches: not taken
+        assert not spin_until(executor, lambda: view.taken[FIELD_IMAGE_TOPIC] > seen, 1.0)
         watch(server, FIELD_IMAGE_TOPIC)
         assert spin_until(executor, lambda: matched(1), PROCESS_TIMEOUT)
-        assert spin_until(executor, lambda: taken(2), PROCESS_TIMEOUT)
-        assert server.logged[FIELD_IMAGE_TOPIC] == view.taken[FIELD_IMAGE_TOPIC] == 2
+        assert spin_until(executor, lambda: taken_beyond(seen), PROCESS_TIMEOUT)
+        assert server.logged[FIELD_IMAGE_TOPIC] == view.taken[FIELD_IMAGE_TOPIC]
     finally:
         executor.shutdown()
         for node in (view, graph):
