@@ -68,6 +68,9 @@
       capacity: 0.0  # neutraliser each robot carries, amount; 0 = unlimited
     coverage:
       sensing_radius: 0.25  # sensing radius r_i of the spray law's mean (section 4.5), length
+    sensing:
+      network_x: 0  # sensors per row of the network; network_x + 1 must divide field.nx; 0 = every interior node (field.nx - 1)
+      network_y: 0  # sensors per column of the network; network_y + 1 must divide field.ny; 0 = every interior node (field.ny - 1)
     robots:
       count: 4  # number of robots m
       initial_positions: [0.33, 0.33, 0.33, 0.66, 0.66, 0.33, 0.66, 0.66]  # initial positions x0, y0, x1, y1, ... inside the unit square, length

@@ -12,6 +12,7 @@ from typing import Any
 
 from fodiff_core.driver import RunResult, SeriesRecorder
 from fodiff_core.scenario import Scenario
+from fodiff_core.sensing import SensorNetwork
 from fodiff_core.system import CoverageSnapshot, FieldSnapshot, SprayCommandData
 from fodiff_msgs.msg import CoverageState, FieldState, SprayCommand
 from fodiff_ros.convert import (
@@ -129,8 +130,7 @@ class MonitorNode(TransportNode):
             qos,
             self._on_field,
             field_snapshot,
-            settings.nx,
-            settings.ny,
+            *SensorNetwork.of(scenario).subdivisions,
             settings.dt,
         )
         if metrics_only:

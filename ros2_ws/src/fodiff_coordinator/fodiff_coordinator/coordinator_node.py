@@ -14,6 +14,7 @@ from enum import Enum, auto
 from functools import partial
 from typing import Any
 
+from fodiff_core.sensing import SensorNetwork
 from fodiff_core.system import ActuatorSnapshot, CoordinatorStep, FieldSnapshot, Partition
 from fodiff_core.system.snapshots import Point
 from fodiff_msgs.msg import ActuatorState, CoverageState, FieldState
@@ -91,8 +92,7 @@ class CoordinatorNode(LockstepNode):
             LOCKSTEP,
             self._on_field,
             field_snapshot,
-            settings.nx,
-            settings.ny,
+            *SensorNetwork.of(self.scenario).subdivisions,
             settings.dt,
         )
         for robot_id in sorted(self.live):

@@ -244,6 +244,60 @@ class CoverageSettings:
 
 
 @dataclass(frozen=True)
+class SensingSettings:
+    """The static sensor network: a regular subset of the PDE grid's interior nodes."""
+
+    network_x: int = setting(
+        0,
+        "int",
+        "sensors per row of the network; network_x + 1 must divide field.nx; 0 = every "
+        "interior node (field.nx - 1)",
+        low=0,
+        high=999,
+    )
+    network_y: int = setting(
+        0,
+        "int",
+        "sensors per column of the network; network_y + 1 must divide field.ny; 0 = every "
+        "interior node (field.ny - 1)",
+        low=0,
+        high=999,
+    )
+    def __post_init__(self) -> None:
+        validate_section(self, "sensing")
+
+    def counts(self, nx: int, ny: int) -> tuple[int, int]:
+        """Sensors per row and per column over a grid of ``nx`` x ``ny`` subdivisions.
+
+        Raises:
+            ParameterError: a network finer than the grid, or one whose sensors do not all
+                fall on grid nodes (``network_x + 1`` must divide ``nx``, likewise y).
+        """
+        return (
+            _network_count("sensing.network_x", self.network_x, "field.nx", nx),
+            _network_count("sensing.network_y", self.network_y, "field.ny", ny),
+        )
+
+
+def _network_count(key: str, count: int, grid_key: str, subdivisions: int) -> int:
+    """Return ``count`` (0: ``subdivisions - 1``) if its sensors fall on interior grid nodes."""
+    if count == 0:
+        return subdivisions - 1
+    allowed = [n - 1 for n in range(2, subdivisions + 1) if subdivisions % n == 0]
+    if count > subdivisions - 1:
+        raise ParameterError(
+            f"{key} = {count} is finer than the grid: {grid_key} = {subdivisions} has "
+            f"{subdivisions - 1} interior nodes per line; allowed {allowed} or 0"
+        )
+    if subdivisions % (count + 1) != 0:
+        raise ParameterError(
+            f"{key} = {count} puts sensors between the grid nodes: {key} + 1 must divide "
+            f"{grid_key} = {subdivisions}; allowed {allowed} or 0"
+        )
+    return count
+
+
+@dataclass(frozen=True)
 class RobotSettings:
     """The robots and where they start (section 5.2)."""
 
@@ -315,6 +369,7 @@ class Scenario:
     coverage: CoverageSettings = dataclasses.field(
         default_factory=CoverageSettings, metadata=SECTION
     )
+    sensing: SensingSettings = dataclasses.field(default_factory=SensingSettings, metadata=SECTION)
     robots: RobotSettings = dataclasses.field(default_factory=RobotSettings, metadata=SECTION)
     run: RunSettings = dataclasses.field(default_factory=RunSettings, metadata=SECTION)
 
@@ -326,6 +381,7 @@ class Scenario:
             raise ParameterError(
                 f"control.cvt_period = {self.control.cvt_period!r} is shorter than field.dt"
             )
+        self.sensing.counts(self.field.nx, self.field.ny)
 
     @property
     def n_steps(self) -> int:

@@ -11,8 +11,8 @@ import numpy.typing as npt
 
 from fodiff_core.coverage import Assignment, SensorLayout, cell_polygons
 from fodiff_core.errors import StepOrderError
-from fodiff_core.pde import Grid
 from fodiff_core.scenario import Scenario
+from fodiff_core.sensing import SensorNetwork
 from fodiff_core.system.builders import sensor_area
 from fodiff_core.system.snapshots import (
     CellPolygons,
@@ -50,12 +50,16 @@ class CoordinatorStep:
     """
 
     def __init__(self, scenario: Scenario) -> None:
-        """Lay out the sensors of the scenario's grid."""
+        """Lay out the scenario's sensor network (``sensing``).
+
+        Each sensor weighs the area of its network cell in the masses and centroids (eqs.
+        12-13); the means reach the controllers in the PDE grid's nodal unit whatever the
+        network (``control.unit``).
+        """
         self.scenario = scenario
-        grid = Grid(nx=scenario.field.nx, ny=scenario.field.ny)
-        area = sensor_area(scenario)
-        self._layout = SensorLayout(grid.sensor_positions(), area)
-        self._scale = {"nodal": area, "density": 1.0}[scenario.control.unit]
+        network = SensorNetwork.of(scenario)
+        self._layout = SensorLayout(network.positions(), network.area)
+        self._scale = {"nodal": sensor_area(scenario), "density": 1.0}[scenario.control.unit]
         self._centroids: dict[int, Point] = {}
         self._step = 0
 

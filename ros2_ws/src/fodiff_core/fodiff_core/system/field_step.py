@@ -7,6 +7,7 @@ from collections.abc import Sequence
 from fodiff_core.errors import StepOrderError
 from fodiff_core.pde import FieldSolver, Spray
 from fodiff_core.scenario import Scenario
+from fodiff_core.sensing import SensorNetwork
 from fodiff_core.system.builders import check_sources_in_square, field_model, point_sources
 from fodiff_core.system.snapshots import FieldSnapshot, SprayCommandData, frozen_array
 
@@ -25,6 +26,7 @@ class FieldStep:
         check_sources_in_square(scenario, self.n_steps)
         self.scenario = scenario
         self._solver = FieldSolver(field_model(scenario), point_sources(scenario))
+        self._network = SensorNetwork.of(scenario)
 
     @property
     def step(self) -> int:
@@ -32,15 +34,20 @@ class FieldStep:
         return self._solver.step
 
     def state(self) -> FieldSnapshot:
-        """The field at ``t_k``: sensors (flat, row-major) and metrics."""
+        """The field at ``t_k``: the network's sensors (flat, row-major) and metrics.
+
+        ``nx``, ``ny`` are the sensor network's subdivisions (``SensorNetwork.subdivisions``):
+        the PDE grid's unless ``sensing.network_x``/``network_y`` make it coarser.
+        """
         metrics = self._solver.metrics()
-        settings = self.scenario.field
+        nx, ny = self._network.subdivisions
+        readings = self._network.read(self._solver.phi)
         return FieldSnapshot(
             step=self._solver.step,
             t=self._solver.t,
-            nx=settings.nx,
-            ny=settings.ny,
-            sensors=frozen_array(self._solver.sensors().ravel()),
+            nx=nx,
+            ny=ny,
+            sensors=frozen_array(readings),
             amount=metrics.amount,
             l2_norm_nodal=metrics.l2_norm_nodal,
             l2_norm=metrics.l2_norm,

@@ -1,0 +1,31 @@
+"""The platform's options (sensing.*) give the same numbers in the ROS graph as headless."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import pytest
+from fodiff_bringup.bag import read_run
+from fodiff_bringup.launch import run_in_process
+from fodiff_core import driver
+from fodiff_core.scenario import Scenario, SensingSettings
+from fodiff_testing.runs import assert_identical, headless, short
+
+pytestmark = pytest.mark.ros
+
+
+def _sensing(**settings: object) -> Scenario:
+    scenario = short("static")
+    return dataclasses.replace(scenario, sensing=SensingSettings(**settings))  # type: ignore[arg-type]
+
+
+def test_a_9x9_network_over_dds_and_its_bag_equal_the_headless_driver(tmp_path: Path) -> None:
+    scenario = _sensing(network_x=9, network_y=9)
+    reference = driver.run(scenario)
+    assert not (reference.spray_rates == headless("static").spray_rates).all()
+    bag = tmp_path / "bag"
+    outcome = run_in_process(scenario, bag=bag, wall_timeout=120.0, intra_process=False)
+    assert outcome.complete, outcome.failures
+    assert_identical(outcome.result, reference)
+    assert_identical(read_run(bag, scenario), reference)
