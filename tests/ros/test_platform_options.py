@@ -29,3 +29,13 @@ def test_a_9x9_network_over_dds_and_its_bag_equal_the_headless_driver(tmp_path: 
     assert outcome.complete, outcome.failures
     assert_identical(outcome.result, reference)
     assert_identical(read_run(bag, scenario), reference)
+
+
+@pytest.mark.parametrize("intra_process", [True, False], ids=["local bus", "dds"])
+def test_noisy_sensors_give_the_headless_numbers_in_the_graph(intra_process: bool) -> None:
+    scenario = _sensing(noise_std=0.05, noise_seed=3)
+    reference = driver.run(scenario)
+    assert not (reference.spray_rates == headless("static").spray_rates).all()
+    outcome = run_in_process(scenario, wall_timeout=120.0, intra_process=intra_process)
+    assert outcome.complete, outcome.failures
+    assert_identical(outcome.result, reference)

@@ -71,6 +71,8 @@
     sensing:
       network_x: 0  # sensors per row of the network; network_x + 1 must divide field.nx; 0 = every interior node (field.nx - 1)
       network_y: 0  # sensors per column of the network; network_y + 1 must divide field.ny; 0 = every interior node (field.ny - 1)
+      noise_std: 0.0  # standard deviation of the Gaussian noise on every sensor reading, concentration (amount per area); 0 = exact readings
+      noise_seed: 0  # seed of the sensor noise (with the step number)
     robots:
       count: 4  # number of robots m
       initial_positions: [0.33, 0.33, 0.33, 0.66, 0.66, 0.33, 0.66, 0.66]  # initial positions x0, y0, x1, y1, ... inside the unit square, length

@@ -263,6 +263,17 @@ class SensingSettings:
         low=0,
         high=999,
     )
+    noise_std: float = setting(
+        0.0,
+        "float",
+        "standard deviation of the Gaussian noise on every sensor reading, concentration "
+        "(amount per area); 0 = exact readings",
+        low=0.0,
+    )
+    noise_seed: int = setting(
+        0, "int", "seed of the sensor noise (with the step number)", low=0, high=2**31 - 1
+    )
+
     def __post_init__(self) -> None:
         validate_section(self, "sensing")
 

@@ -7,7 +7,7 @@ from collections.abc import Sequence
 from fodiff_core.errors import StepOrderError
 from fodiff_core.pde import FieldSolver, Spray
 from fodiff_core.scenario import Scenario
-from fodiff_core.sensing import SensorNetwork
+from fodiff_core.sensing import SensorNetwork, SensorNoise
 from fodiff_core.system.builders import check_sources_in_square, field_model, point_sources
 from fodiff_core.system.snapshots import FieldSnapshot, SprayCommandData, frozen_array
 
@@ -27,6 +27,7 @@ class FieldStep:
         self.scenario = scenario
         self._solver = FieldSolver(field_model(scenario), point_sources(scenario))
         self._network = SensorNetwork.of(scenario)
+        self._noise = SensorNoise.of(scenario)
 
     @property
     def step(self) -> int:
@@ -34,14 +35,16 @@ class FieldStep:
         return self._solver.step
 
     def state(self) -> FieldSnapshot:
-        """The field at ``t_k``: the network's sensors (flat, row-major) and metrics.
+        """The field at ``t_k``: the network's readings (flat, row-major) and metrics.
 
         ``nx``, ``ny`` are the sensor network's subdivisions (``SensorNetwork.subdivisions``):
-        the PDE grid's unless ``sensing.network_x``/``network_y`` make it coarser.
+        the PDE grid's unless ``sensing.network_x``/``network_y`` make it coarser. The
+        readings carry the sensor noise of step k (``sensing.noise_std``); the metrics are
+        exact.
         """
         metrics = self._solver.metrics()
         nx, ny = self._network.subdivisions
-        readings = self._network.read(self._solver.phi)
+        readings = self._noise.apply(self._network.read(self._solver.phi), self._solver.step)
         return FieldSnapshot(
             step=self._solver.step,
             t=self._solver.t,
