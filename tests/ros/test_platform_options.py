@@ -39,3 +39,11 @@ def test_noisy_sensors_give_the_headless_numbers_in_the_graph(intra_process: boo
     outcome = run_in_process(scenario, wall_timeout=120.0, intra_process=intra_process)
     assert outcome.complete, outcome.failures
     assert_identical(outcome.result, reference)
+
+
+def test_onboard_sensing_gives_the_headless_numbers_over_dds() -> None:
+    scenario = _sensing(onboard="footprint", onboard_radius=0.001, noise_std=0.05, noise_seed=3)
+    reference = driver.run(scenario)
+    outcome = run_in_process(scenario, wall_timeout=120.0, intra_process=False)
+    assert outcome.complete, outcome.failures
+    assert_identical(outcome.result, reference)

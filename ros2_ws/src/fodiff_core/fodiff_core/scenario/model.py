@@ -273,6 +273,21 @@ class SensingSettings:
     noise_seed: int = setting(
         0, "int", "seed of the sensor noise (with the step number)", low=0, high=2**31 - 1
     )
+    onboard: str = setting(
+        "off",
+        "str",
+        "spray law's reading: off (network mean, section 4.5), the robot's own sensor at "
+        "its position (point, bilinear) or the mean over a disc footprint",
+        choices=("off", "point", "footprint"),
+    )
+    onboard_radius: float = setting(
+        0.05,
+        "float",
+        "radius of the onboard footprint, length (no node inside: the point reading)",
+        low=0.0,
+        high=1.0,
+        low_open=True,
+    )
 
     def __post_init__(self) -> None:
         validate_section(self, "sensing")
@@ -392,7 +407,13 @@ class Scenario:
             raise ParameterError(
                 f"control.cvt_period = {self.control.cvt_period!r} is shorter than field.dt"
             )
-        self.sensing.counts(self.field.nx, self.field.ny)
+        counts = self.sensing.counts(self.field.nx, self.field.ny)
+        if self.sensing.onboard != "off" and counts != (self.field.nx - 1, self.field.ny - 1):
+            raise ParameterError(
+                f"sensing.onboard = {self.sensing.onboard!r} needs the full sensor network "
+                f"(sensing.network_x = sensing.network_y = 0), not {counts[0]}x{counts[1]}: the "
+                "onboard reading is taken from the field's readings at the PDE grid's nodes"
+            )
 
     @property
     def n_steps(self) -> int:

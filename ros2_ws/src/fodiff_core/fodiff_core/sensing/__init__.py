@@ -1,6 +1,7 @@
-"""Sensing: the static sensor network, what its sensors read, and their noise."""
+"""Sensing: the static sensor network, what its sensors read, their noise, onboard sensors."""
 
 from fodiff_core.sensing.network import SensorNetwork
 from fodiff_core.sensing.noise import SensorNoise
+from fodiff_core.sensing.onboard import OnboardSensor
 
-__all__ = ["SensorNetwork", "SensorNoise"]
+__all__ = ["OnboardSensor", "SensorNetwork", "SensorNoise"]

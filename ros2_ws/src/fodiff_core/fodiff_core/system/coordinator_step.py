@@ -12,7 +12,7 @@ import numpy.typing as npt
 from fodiff_core.coverage import Assignment, SensorLayout, cell_polygons
 from fodiff_core.errors import StepOrderError
 from fodiff_core.scenario import Scenario
-from fodiff_core.sensing import SensorNetwork
+from fodiff_core.sensing import OnboardSensor, SensorNetwork
 from fodiff_core.system.builders import sensor_area
 from fodiff_core.system.snapshots import (
     CellPolygons,
@@ -60,6 +60,7 @@ class CoordinatorStep:
         network = SensorNetwork.of(scenario)
         self._layout = SensorLayout(network.positions(), network.area)
         self._scale = {"nodal": sensor_area(scenario), "density": 1.0}[scenario.control.unit]
+        self._onboard = OnboardSensor.of(scenario)
         self._centroids: dict[int, Point] = {}
         self._step = 0
 
@@ -116,7 +117,9 @@ class CoordinatorStep:
         # As Python floats at once (bit-exact): indexing numpy arrays robot by robot cost more
         # than the statistics, between processes.
         masses = stats.mass.tolist()
-        means = (stats.mean * self._scale).tolist()
+        # sensing.onboard: each robot's own reading replaces its cell's disc mean.
+        readings = stats.mean if self._onboard is None else self._onboard.read(sensors, robots)
+        means = (readings * self._scale).tolist()
         refreshed = self.scenario.is_coverage_step(step)
         if refreshed:
             centroids = stats.centroid.tolist()
