@@ -47,3 +47,18 @@ def test_onboard_sensing_gives_the_headless_numbers_over_dds() -> None:
     outcome = run_in_process(scenario, wall_timeout=120.0, intra_process=False)
     assert outcome.complete, outcome.failures
     assert_identical(outcome.result, reference)
+
+
+def test_an_open_loop_path_gives_the_headless_numbers_over_dds() -> None:
+    base = short("static")
+    motion = dataclasses.replace(
+        base.motion,
+        path="waypoints",
+        waypoints="0.6, 0.5, 0.2, 0.5, 0.8, 0.9, 0.2, 0.9, 0.8; "
+        "1.2, 0.75, 0.2, 0.2, 0.5, 0.8, 0.5, 0.5, 0.5",
+    )
+    scenario = dataclasses.replace(base, motion=motion)
+    reference = driver.run(scenario)
+    outcome = run_in_process(scenario, wall_timeout=120.0, intra_process=False)
+    assert outcome.complete, outcome.failures
+    assert_identical(outcome.result, reference)

@@ -18,9 +18,7 @@ NODES = GRID.sensor_positions()
 
 def _onboard(kind: str, radius: float = 0.05) -> Scenario:
     base = short("static")
-    return dataclasses.replace(
-        base, sensing=SensingSettings(onboard=kind, onboard_radius=radius)
-    )
+    return dataclasses.replace(base, sensing=SensingSettings(onboard=kind, onboard_radius=radius))
 
 
 def test_the_point_reading_interpolates_a_linear_field_exactly():

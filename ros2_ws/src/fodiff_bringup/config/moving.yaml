@@ -61,6 +61,8 @@
       form: "plain"  # motion law: plain (eq. 20) or scaled by the cell mass (eq. 23)
       max_speed: 0.0  # speed limit h_vel (eq. 15), length/s; 0 = unlimited
       max_accel: 0.0  # acceleration limit h_acc (eq. 15), length/s^2; 0 = unlimited
+      path: "cvt"  # motion: closed-loop towards the cell centroid (eq. 20) or open-loop along motion.waypoints
+      waypoints: ""  # open-loop path: rows 't, x0, y0, x1, y1, ...' (one point per robot) separated by ';', times increasing from > 0 s, linear between, from robots.initial_positions at t = 0
     spray:
       hpr: 10.0  # proportional spray gain h_pr (eq. 26), 1/s
       hir: 10.0  # integral spray gain h_ir (eq. 26), 1/s^(1+gamma)

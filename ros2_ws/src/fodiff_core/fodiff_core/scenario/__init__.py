@@ -15,6 +15,7 @@ from fodiff_core.scenario.model import (
     WallSettings,
     parameter_specs,
     steps_in,
+    waypoint_rows,
 )
 from fodiff_core.scenario.params import ParamSpec, ParamType, ParamValue
 from fodiff_core.scenario.presets import PRESETS, preset, swarm
@@ -50,4 +51,5 @@ __all__ = [
     "scenario_yaml",
     "steps_in",
     "swarm",
+    "waypoint_rows",
 ]

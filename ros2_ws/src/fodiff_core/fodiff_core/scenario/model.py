@@ -204,6 +204,19 @@ class MotionSettings:
     max_accel: float = setting(
         0.0, "float", "acceleration limit h_acc (eq. 15), length/s^2; 0 = unlimited", low=0.0
     )
+    path: str = setting(
+        "cvt",
+        "str",
+        "motion: closed-loop towards the cell centroid (eq. 20) or open-loop along "
+        "motion.waypoints",
+        choices=("cvt", "waypoints"),
+    )
+    waypoints: str = setting(
+        "",
+        "str",
+        "open-loop path: rows 't, x0, y0, x1, y1, ...' (one point per robot) separated by ';', "
+        "times increasing from > 0 s, linear between, from robots.initial_positions at t = 0",
+    )
 
     def __post_init__(self) -> None:
         validate_section(self, "motion")
@@ -369,6 +382,56 @@ class RunSettings:
         validate_section(self, "run")
 
 
+def waypoint_rows(motion: MotionSettings, count: int) -> tuple[tuple[float, ...], ...]:
+    """The rows ``(t, x0, y0, ..., x_{m-1}, y_{m-1})`` of ``motion.waypoints``, validated.
+
+    Raises:
+        ParameterError: naming ``motion.waypoints``: rows given while ``motion.path`` is
+            ``cvt``, none while it is ``waypoints``, a row of the wrong length or not numbers,
+            times not increasing from > 0, or a point outside the unit square.
+    """
+    text = motion.waypoints.strip()
+    if motion.path != "waypoints":
+        if text:
+            raise ParameterError(
+                f"motion.waypoints is set but motion.path = {motion.path!r}; set motion.path "
+                "to 'waypoints' to follow it, or leave motion.waypoints empty"
+            )
+        return ()
+    width = 1 + 2 * count
+    shape = f"rows of {width} numbers (t, x0, y0, ..., x{count - 1}, y{count - 1}) separated by ';'"
+    if not text:
+        raise ParameterError(f"motion.waypoints is empty; motion.path = 'waypoints' needs {shape}")
+    rows = []
+    previous = 0.0
+    for number, line in enumerate(text.split(";")):
+        try:
+            row = tuple(float(item) for item in line.replace(",", " ").split())
+        except ValueError:
+            raise ParameterError(
+                f"motion.waypoints row {number} = {line.strip()!r} is not numbers; {shape}"
+            ) from None
+        if len(row) != width or not all(math.isfinite(value) for value in row):
+            raise ParameterError(
+                f"motion.waypoints row {number} = {line.strip()!r} has {len(row)} numbers; "
+                f"robots.count = {count} needs {shape}"
+            )
+        if not row[0] > previous:
+            raise ParameterError(
+                f"motion.waypoints row {number}: t = {row[0]!r} s is not after {previous!r} s; "
+                "times must increase (t = 0 is robots.initial_positions)"
+            )
+        outside = [value for value in row[1:] if not 0.0 <= value <= 1.0]
+        if outside:
+            raise ParameterError(
+                f"motion.waypoints row {number} (t = {row[0]!r} s): {outside[0]!r} is outside "
+                "the unit square; allowed range [0.0, 1.0]"
+            )
+        rows.append(row)
+        previous = row[0]
+    return tuple(rows)
+
+
 def steps_in(name: str, seconds: float, dt: float) -> int:
     """Return ``seconds / dt`` as an int, or raise ParameterError if it is not a whole number.
 
@@ -407,6 +470,7 @@ class Scenario:
             raise ParameterError(
                 f"control.cvt_period = {self.control.cvt_period!r} is shorter than field.dt"
             )
+        waypoint_rows(self.motion, self.robots.count)
         counts = self.sensing.counts(self.field.nx, self.field.ny)
         if self.sensing.onboard != "off" and counts != (self.field.nx - 1, self.field.ny - 1):
             raise ParameterError(

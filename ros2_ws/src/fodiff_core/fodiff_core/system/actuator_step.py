@@ -7,6 +7,7 @@ import numpy.typing as npt
 
 from fodiff_core.control import Robot
 from fodiff_core.errors import StepOrderError, check_int
+from fodiff_core.openloop import WaypointPath
 from fodiff_core.scenario import Scenario
 from fodiff_core.system.builders import robot_params
 from fodiff_core.system.snapshots import ActuatorSnapshot, SprayCommandData
@@ -32,6 +33,9 @@ class ActuatorStep:
         self._robot = Robot(
             robot_params(scenario), scenario.field.dt, scenario.robots.positions()[robot_id]
         )
+        # motion.path = waypoints: the robot is where its path is (open loop); its spray law
+        # stays closed-loop (eq. 26 on its cell's mean).
+        self._path = WaypointPath.of(scenario, robot_id) if self._enabled else None
         self._step = 0
         self._motion: np.ndarray | None = None
 
@@ -42,11 +46,15 @@ class ActuatorStep:
 
     def state(self) -> ActuatorSnapshot:
         """Position, velocity and neutraliser sprayed at ``t_k``."""
+        position, velocity = self._robot.position_xy, self._robot.velocity_xy
+        if self._path is not None:
+            t = self._step * self.scenario.field.dt
+            position, velocity = self._path.position(t), self._path.velocity(t)
         return ActuatorSnapshot(
             step=self._step,
             robot_id=self.robot_id,
-            position=self._robot.position_xy,
-            velocity=self._robot.velocity_xy,
+            position=position,
+            velocity=velocity,
             sprayed=float(self._robot.sprayed),
         )
 
@@ -74,10 +82,12 @@ class ActuatorStep:
             )
         if self._motion is not None:
             raise StepOrderError(f"robot {self.robot_id}: control called twice at step {step}")
-        position = self._robot.position_xy
+        position = self._robot.position_xy if self._path is None else self.state().position
         if self._enabled:
             command = self._robot.control(self._robot.t, centroid, mass, mean)
             self._motion, rate = command.motion, float(command.spray_rate)
+            if self._path is not None:  # the path moves the robot, not the motion law
+                self._motion = np.zeros(2)
         else:
             self._motion, rate = np.zeros(2), 0.0
         return SprayCommandData(step=step, robot_id=self.robot_id, position=position, rate=rate)
