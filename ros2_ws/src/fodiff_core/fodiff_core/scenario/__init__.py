@@ -9,11 +9,13 @@ from fodiff_core.scenario.model import (
     RobotSettings,
     RunSettings,
     Scenario,
+    SensingSettings,
     SourceSettings,
     SpraySettings,
     WallSettings,
     parameter_specs,
     steps_in,
+    waypoint_rows,
 )
 from fodiff_core.scenario.params import ParamSpec, ParamType, ParamValue
 from fodiff_core.scenario.presets import PRESETS, preset, swarm
@@ -37,6 +39,7 @@ __all__ = [
     "RobotSettings",
     "RunSettings",
     "Scenario",
+    "SensingSettings",
     "SourceSettings",
     "SpraySettings",
     "WallSettings",
@@ -48,4 +51,5 @@ __all__ = [
     "scenario_yaml",
     "steps_in",
     "swarm",
+    "waypoint_rows",
 ]
