@@ -17,9 +17,9 @@ import time
 from collections.abc import Sequence
 from typing import NamedTuple
 
-from fodiff_core.scenario import preset
+from fodiff_core.scenario import preset, with_run_options
 from fodiff_experiments.engine import default_workers, open_client, run_sweep
-from fodiff_experiments.points import Point, base_scenario, make_points
+from fodiff_experiments.points import Point, make_points
 from fodiff_experiments.runner import PointDocument, run_point
 from fodiff_experiments.specs import grid, parse_axis
 from fodiff_experiments.store import SweepStore
@@ -61,7 +61,7 @@ def main() -> None:
     duration = float(sys.argv[1]) if len(sys.argv) > 1 else 6.0
     workers = int(sys.argv[2]) if len(sys.argv) > 2 else default_workers()
     axes = [parse_axis("spray.gamma=0.3:1.0:0.1"), parse_axis("spray.hir=10,15")]
-    points = make_points(base_scenario(preset("static"), duration=duration), grid(axes))
+    points = make_points(with_run_options(preset("static"), duration=duration), grid(axes))
     runs = {"serial a": one_by_one(points)}
     runs["sweep a"] = swept(points, workers)
     runs["sweep b"] = swept(points, workers)

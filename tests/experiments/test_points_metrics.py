@@ -7,20 +7,20 @@ import dataclasses
 import numpy as np
 import pytest
 from fodiff_core import driver
-from fodiff_core.scenario import preset
+from fodiff_core.scenario import preset, with_run_options
 from fodiff_experiments.errors import SpecError
 from fodiff_experiments.metrics import amount_integral, summarise
-from fodiff_experiments.points import base_scenario, make_point, make_points, scenario_key
+from fodiff_experiments.points import make_point, make_points, scenario_key
 
 
 def test_key_depends_on_every_parameter_not_only_the_swept_ones() -> None:
-    static = base_scenario(preset("static"), duration=1.2)
+    static = with_run_options(preset("static"), duration=1.2)
     point = make_point(static, {"spray.gamma": 0.5})
     assert point.key == make_point(static, {"spray.gamma": 0.5}).key
     assert point.key == scenario_key(point.scenario)
     assert len(point.key) == 16
-    longer = make_point(base_scenario(preset("static"), duration=1.6), {"spray.gamma": 0.5})
-    moving = make_point(base_scenario(preset("moving"), duration=1.2), {"spray.gamma": 0.5})
+    longer = make_point(with_run_options(preset("static"), duration=1.6), {"spray.gamma": 0.5})
+    moving = make_point(with_run_options(preset("moving"), duration=1.2), {"spray.gamma": 0.5})
     assert len({point.key, longer.key, moving.key}) == 3
     assert point.scenario.spray.gamma == 0.5
     assert moving.scenario.source.kind == "moving"  # the other parameters are the base's
@@ -40,7 +40,7 @@ def test_a_combination_that_is_no_valid_scenario_is_refused_before_running() -> 
 
 
 def test_summary_of_a_run_matches_its_series() -> None:
-    scenario = base_scenario(preset("static"), duration=2.0)
+    scenario = with_run_options(preset("static"), duration=2.0)
     result = driver.run(scenario)
     summary = summarise(result)
     k_on, k_end = 250, 500
@@ -56,7 +56,7 @@ def test_summary_of_a_run_matches_its_series() -> None:
 
 
 def test_sprayed_is_the_whole_capacity_once_it_runs_out() -> None:
-    scenario = base_scenario(preset("static"), duration=2.0)
+    scenario = with_run_options(preset("static"), duration=2.0)
     # Unlimited, the four robots spray 0.034, 0.004, 0.70 and 0.037 in 2 s: a capacity of
     # 0.003 runs out for each of them.
     scenario = dataclasses.replace(
@@ -67,7 +67,7 @@ def test_sprayed_is_the_whole_capacity_once_it_runs_out() -> None:
 
 
 def test_uncontrolled_run_sprays_nothing_and_integrates_the_closed_form() -> None:
-    scenario = base_scenario(preset("static"), duration=2.0, no_control=True)
+    scenario = with_run_options(preset("static"), duration=2.0, no_control=True)
     result = driver.run(scenario)
     assert summarise(result)["sprayed"] == 0.0
     assert amount_integral(result) == pytest.approx(

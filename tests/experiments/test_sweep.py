@@ -16,11 +16,11 @@ from typing import Any
 import pytest
 from distributed import Client, LocalCluster
 from fodiff_core import driver
-from fodiff_core.scenario import preset
+from fodiff_core.scenario import preset, with_run_options
 from fodiff_experiments import runner, sweep_cli
 from fodiff_experiments.engine import run_sweep
 from fodiff_experiments.metrics import summarise
-from fodiff_experiments.points import base_scenario, make_points
+from fodiff_experiments.points import make_points
 from fodiff_experiments.store import SweepStore
 from fodiff_testing.processes import ROOT, run_script, stop
 
@@ -32,7 +32,7 @@ PYTHONPATH = os.pathsep.join(
 
 
 def sweep_points() -> list[Any]:
-    scenario = base_scenario(preset("static"), duration=DURATION)
+    scenario = with_run_options(preset("static"), duration=DURATION)
     return make_points(scenario, [{"spray.gamma": gamma} for gamma in GAMMAS])
 
 
@@ -57,7 +57,7 @@ def test_two_point_sweep_writes_every_file_with_the_driver_numbers(tmp_path: Pat
         rows = list(csv.DictReader(stream))
     assert (out / "amount.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     for gamma in GAMMAS:
-        scenario = base_scenario(preset("static"), duration=DURATION)
+        scenario = with_run_options(preset("static"), duration=DURATION)
         scenario = scenario.from_parameters({**scenario.to_parameters(), "spray.gamma": gamma})
         result = driver.run(scenario)
         document = documents[gamma]

@@ -7,7 +7,6 @@ the core's headless driver (``--headless``); all three give the same numbers.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import signal
 import sys
 import time
@@ -19,7 +18,7 @@ from typing import TextIO
 from fodiff_core import driver
 from fodiff_core.driver import RunResult, paper_table
 from fodiff_core.errors import ParameterError
-from fodiff_core.scenario import PRESETS, Scenario, load_scenario
+from fodiff_core.scenario import PRESETS, Scenario, load_scenario, with_run_options
 from fodiff_core.system import FieldSnapshot, check_sources_in_square
 from fodiff_ros.errors import TuningError
 from fodiff_ros.events import refusals, robot_changes
@@ -36,16 +35,9 @@ def interrupt(signum: int, frame: FrameType | None) -> None:
 
 def scenario_from_options(options: argparse.Namespace) -> Scenario:
     """The scenario the command line asks for (preset or file, --no-control, --duration)."""
-    scenario = load_scenario(options.scenario)
-    if options.no_control:
-        scenario = dataclasses.replace(
-            scenario, control=dataclasses.replace(scenario.control, enabled=False)
-        )
-    if options.duration is not None:
-        scenario = dataclasses.replace(
-            scenario, run=dataclasses.replace(scenario.run, duration=options.duration)
-        )
-    return scenario
+    return with_run_options(
+        load_scenario(options.scenario), duration=options.duration, no_control=options.no_control
+    )
 
 
 class ProgressLine:

@@ -7,7 +7,6 @@ never reuses a stale one.
 
 from __future__ import annotations
 
-import dataclasses
 import hashlib
 import json
 from collections.abc import Iterable, Mapping, Sequence
@@ -76,16 +75,3 @@ def make_points(
     return list(points.values())
 
 
-def base_scenario(
-    scenario: Scenario, *, duration: float | None = None, no_control: bool = False
-) -> Scenario:
-    """``scenario`` with ``--duration`` and ``--no-control`` applied, as run_system does."""
-    if no_control:
-        scenario = dataclasses.replace(
-            scenario, control=dataclasses.replace(scenario.control, enabled=False)
-        )
-    if duration is not None:
-        scenario = dataclasses.replace(
-            scenario, run=dataclasses.replace(scenario.run, duration=duration)
-        )
-    return scenario

@@ -15,11 +15,11 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from fodiff_core.errors import ParameterError
-from fodiff_core.scenario import PRESETS, load_scenario
+from fodiff_core.scenario import PRESETS, load_scenario, with_run_options
 
 from fodiff_experiments.engine import default_workers, open_client, run_sweep
 from fodiff_experiments.figures import amount_figure, save
-from fodiff_experiments.points import Point, base_scenario, make_points
+from fodiff_experiments.points import Point, make_points
 from fodiff_experiments.specs import grid, parse_axis, schema
 from fodiff_experiments.store import SweepStore
 
@@ -72,7 +72,7 @@ def parser() -> argparse.ArgumentParser:
 
 def plan(options: argparse.Namespace) -> list[Point]:
     """The sweep's points, every one checked as a scenario (raises ParameterError)."""
-    scenario = base_scenario(
+    scenario = with_run_options(
         load_scenario(options.scenario), duration=options.duration, no_control=options.no_control
     )
     specs = schema()

@@ -18,7 +18,7 @@ from fodiff_core.scenario.model import (
     waypoint_rows,
 )
 from fodiff_core.scenario.params import ParamSpec, ParamType, ParamValue
-from fodiff_core.scenario.presets import PRESETS, preset, swarm
+from fodiff_core.scenario.presets import PRESETS, preset, swarm, with_run_options
 from fodiff_core.scenario.yaml_io import (
     export_presets,
     flat_parameters,
@@ -52,4 +52,5 @@ __all__ = [
     "steps_in",
     "swarm",
     "waypoint_rows",
+    "with_run_options",
 ]

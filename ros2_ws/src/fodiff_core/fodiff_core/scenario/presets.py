@@ -69,3 +69,19 @@ def swarm(scenario: Scenario, count: int) -> Scenario:
         scenario.robots, count=count, initial_positions=tuple(v for cell in cells for v in cell)
     )
     return dataclasses.replace(scenario, robots=robots)
+
+
+def with_run_options(
+    scenario: Scenario, *, duration: float | None = None, no_control: bool = False
+) -> Scenario:
+    """``scenario`` cut to ``duration`` seconds and, with ``no_control``, uncontrolled: what
+    the ``--duration`` and ``--no-control`` options of the command lines ask for."""
+    if no_control:
+        scenario = dataclasses.replace(
+            scenario, control=dataclasses.replace(scenario.control, enabled=False)
+        )
+    if duration is not None:
+        scenario = dataclasses.replace(
+            scenario, run=dataclasses.replace(scenario.run, duration=duration)
+        )
+    return scenario
