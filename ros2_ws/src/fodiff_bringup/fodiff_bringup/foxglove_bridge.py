@@ -24,8 +24,9 @@ from fodiff_bringup.foxglove_server import (
     ServeError,
     ServeOptions,
     add_address_options,
+    served_topics,
 )
-from fodiff_bringup.live_view import LiveViewNode, served_topics
+from fodiff_bringup.live_view import LiveViewNode
 
 EXIT_USAGE = 2
 EXIT_INTERRUPTED = 130

@@ -15,10 +15,11 @@ import argparse
 import threading
 import time
 from collections import Counter
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 
 import foxglove
+from fodiff_ros.graph import graph_topics
 from fodiff_ros.wire import fodiff_typestore
 from foxglove import Channel, Context, Schema
 from foxglove.websocket import (
@@ -40,6 +41,12 @@ SCHEMA_ENCODING = "ros2msg"
 TIME_PERIOD = 0.05
 # Messages queued per client before the oldest is dropped (FieldState: 7 KB each).
 BACKLOG = 4096
+
+
+def served_topics(robot_count: int) -> Iterator[tuple[str, str]]:
+    """(topic, ROS type) of every topic the graph of ``robot_count`` robots publishes."""
+    for topic in graph_topics(robot_count).values():
+        yield topic.name, topic.type_name
 
 
 class ServeError(Exception):

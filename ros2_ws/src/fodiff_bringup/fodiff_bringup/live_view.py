@@ -18,10 +18,10 @@ from __future__ import annotations
 
 import time
 from collections import Counter
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
-from fodiff_ros.graph import CLOCK_TOPIC, Topic, graph_topics
+from fodiff_ros.graph import CLOCK_TOPIC, Topic
 from fodiff_ros.local_bus import LocalBus
 from fodiff_ros.wire import encode
 from rclpy.serialization import serialize_message
@@ -32,12 +32,6 @@ from fodiff_bringup.tap import TopicTap
 # Wall seconds between two messages of a channel fed from the bus: 20 frames a second, as
 # often as the app is told the time (TIME_PERIOD); the markers and images cost 0.5-1.5 ms each.
 DISPLAY_PERIOD = 0.05
-
-
-def served_topics(robot_count: int) -> Iterator[tuple[str, str]]:
-    """(topic, ROS type) of every topic the graph of ``robot_count`` robots publishes."""
-    for topic in graph_topics(robot_count).values():
-        yield topic.name, topic.type_name
 
 
 class DisplayThrottle:

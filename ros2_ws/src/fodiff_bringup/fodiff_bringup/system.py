@@ -10,7 +10,7 @@ import argparse
 import signal
 import sys
 import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 from types import FrameType
 from typing import TextIO
@@ -24,7 +24,13 @@ from fodiff_ros.errors import TuningError
 from fodiff_ros.events import refusals, robot_changes
 from fodiff_ros.tuning import Tuning
 
-from fodiff_bringup.foxglove_server import LiveServer, ServeError, add_serve_options, serve_options
+from fodiff_bringup.foxglove_server import (
+    LiveServer,
+    ServeError,
+    add_serve_options,
+    serve_options,
+    served_topics,
+)
 from fodiff_bringup.outcome import Outcome
 
 
@@ -173,13 +179,6 @@ def run_on_graph(
         raise KeyboardInterrupt from None
 
 
-def _served_topics(scenario: Scenario) -> Iterator[tuple[str, str]]:
-    """The topics a live view of ``scenario`` serves (imports rclpy: graph layouts only)."""
-    from fodiff_bringup.live_view import served_topics  # noqa: PLC0415
-
-    return served_topics(scenario.robots.count)
-
-
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line ``argv``; return the exit code."""
     options = parser().parse_args(argv)
@@ -203,7 +202,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     serve = serve_options(options)
     try:
-        live = None if serve is None else LiveServer(serve, _served_topics(scenario))
+        live = None if serve is None else LiveServer(serve, served_topics(scenario.robots.count))
     except ServeError as err:
         print(f"run_system: {err}", file=sys.stderr)
         return 2
