@@ -26,6 +26,9 @@ TAKE_WAIT = 0.1
 TAKE_PAUSE = 0.0002
 PENDING_DEPTH = 1000  # messages taken but not yet delivered by the node's own subscription
 HELD = ""  # ``refusal``: a restarted robot's message, held until its old writer is released
+# The node name the ROS graph gives an endpoint whose participant's node list has not arrived
+# yet (rmw_dds_common): discovery lags, as for an endpoint not in the graph at all.
+UNKNOWN_NODE = "_NODE_NAME_UNKNOWN_"
 
 
 def _never_called(message: Any, info: Any) -> None:
@@ -58,7 +61,8 @@ class WriterPins:
     def refusal(self, topic: str, data: bytes) -> str | None:
         """Why the message ``data`` just received on ``topic`` is refused; None: take it.
 
-        A writer not in the ROS graph yet (discovery lags) is taken but not pinned. A new
+        A writer not in the ROS graph yet, or whose node is not known yet (discovery lags), is
+        taken but not pinned. A new
         writer of the robot's own node while another is pinned (the robot restarted before
         it was declared lost) is held until ``release``: refused for now, not counted.
         """
@@ -119,5 +123,6 @@ class WriterPins:
     def _node_of(self, topic: str, gid: bytes) -> str | None:
         for endpoint in self._node.get_publishers_info_by_topic(topic):
             if bytes(endpoint.endpoint_gid) == gid:
-                return str(endpoint.node_name)
+                name = str(endpoint.node_name)
+                return None if name == UNKNOWN_NODE else name
         return None
