@@ -22,7 +22,7 @@ from fodiff_ros.graph import (
     graph_topics,
 )
 from fodiff_ros.wire import decode
-from fodiff_testing.processes import SCRIPTS, run_script, stop
+from fodiff_testing.processes import NODE_PROCESSES, SCRIPTS, run_script, stop
 from foxglove_support import SUBPROTOCOLS, ServingScript, Session, watch
 from mcap.reader import make_reader
 from tools_support import PROCESS_TIMEOUT, Recorded
@@ -120,6 +120,7 @@ def listening_port() -> Iterator[int]:
 DISPLAYED = int(SERVED_DURATION / DISPLAY_PERIOD / 2)
 
 
+@NODE_PROCESSES  # with --processes: a graph of node processes
 @pytest.mark.parametrize(
     ("layout", "at_least"),
     [([], DISPLAYED), (["--processes"], 100)],
@@ -176,15 +177,18 @@ def test_replay_serves_the_bags_messages_with_its_time_range(recorded: Recorded)
     assert len(session.messages[FIELD_STATE_TOPIC]) == 501  # every one, from step 0
 
 
+@NODE_PROCESSES  # two processes that must discover each other while the run steps
 def test_foxglove_bridge_serves_a_graph_started_apart(tmp_path: Path) -> None:
     bag = tmp_path / "bag"
     bridge = ServingScript("foxglove_bridge.py", serve=["--port", "0"])
     run: subprocess.Popen[str] | None = None
     try:
         url = bridge.url(PROCESS_TIMEOUT)
+        # The field builds FieldState for DDS only once a subscriber has matched, so the
+        # bridge must discover the run while it steps: half real time gives it 4 s to.
         run = subprocess.Popen(
             [sys.executable, str(SCRIPTS / "run_system.py"), "--duration", str(SERVED_DURATION),
-             "--realtime-factor", "1", "--bag", str(bag)],
+             "--realtime-factor", "0.5", "--bag", str(bag)],
             stdout=subprocess.DEVNULL,
             stderr=subprocess.PIPE,
             text=True,
