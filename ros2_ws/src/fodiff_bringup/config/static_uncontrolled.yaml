@@ -61,6 +61,8 @@
       form: "plain"  # motion law: plain (eq. 20) or scaled by the cell mass (eq. 23)
       max_speed: 0.0  # speed limit h_vel (eq. 15), length/s; 0 = unlimited
       max_accel: 0.0  # acceleration limit h_acc (eq. 15), length/s^2; 0 = unlimited
+      path: "cvt"  # motion: closed-loop towards the cell centroid (eq. 20) or open-loop along motion.waypoints
+      waypoints: ""  # open-loop path: rows 't, x0, y0, x1, y1, ...' (one point per robot) separated by ';', times increasing from > 0 s, linear between, from robots.initial_positions at t = 0
     spray:
       hpr: 10.0  # proportional spray gain h_pr (eq. 26), 1/s
       hir: 15.0  # integral spray gain h_ir (eq. 26), 1/s^(1+gamma)
@@ -68,6 +70,13 @@
       capacity: 0.0  # neutraliser each robot carries, amount; 0 = unlimited
     coverage:
       sensing_radius: 0.25  # sensing radius r_i of the spray law's mean (section 4.5), length
+    sensing:
+      network_x: 0  # sensors per row of the network; network_x + 1 must divide field.nx; 0 = every interior node (field.nx - 1)
+      network_y: 0  # sensors per column of the network; network_y + 1 must divide field.ny; 0 = every interior node (field.ny - 1)
+      noise_std: 0.0  # standard deviation of the Gaussian noise on every sensor reading, concentration (amount per area); 0 = exact readings
+      noise_seed: 0  # seed of the sensor noise (with the step number)
+      onboard: "off"  # spray law's reading: off (network mean, section 4.5), the robot's own sensor at its position (point, bilinear) or the mean over a disc footprint
+      onboard_radius: 0.05  # radius of the onboard footprint, length (no node inside: the point reading)
     robots:
       count: 4  # number of robots m
       initial_positions: [0.33, 0.33, 0.33, 0.66, 0.66, 0.33, 0.66, 0.66]  # initial positions x0, y0, x1, y1, ... inside the unit square, length

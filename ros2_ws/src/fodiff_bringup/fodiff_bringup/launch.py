@@ -31,8 +31,9 @@ from fodiff_core.scenario import Scenario, scenario_yaml
 from fodiff_core.system import FieldSnapshot
 from fodiff_field import field_node
 from fodiff_ros.cli import ROS_ARGS
+from fodiff_ros.convert import step_nanoseconds
 from fodiff_ros.executors import make_executor
-from fodiff_ros.graph import graph_topics, node_names
+from fodiff_ros.graph import COORDINATOR_NODE, FIELD_NODE, graph_topics, node_names
 from fodiff_ros.local_bus import LocalBus
 from fodiff_ros.lockstep_node import EXIT_INTERRUPTED, LockstepNode
 from fodiff_ros.runner import bound_cleanup, end_cleanup
@@ -59,6 +60,8 @@ OVER_CHECK_PERIOD = 0.05
 STOP_GRACE = 10.0
 # Wall seconds the monitor may still receive messages once every node process has ended.
 MONITOR_GRACE = 5.0
+# The nodes without which the run cannot go on; an actuator that ends is a lost robot.
+ESSENTIAL_NODES = (FIELD_NODE, COORDINATOR_NODE)
 
 
 # The packages a node process imports: it must import them from where this process does.
@@ -117,7 +120,13 @@ class _Session:
         )
         self.live = (
             self.add(
-                LiveViewNode(live, graph_topics(scenario.robots.count), context=self.context)
+                LiveViewNode(
+                    live,
+                    graph_topics(scenario.robots.count),
+                    bus=self.bus,
+                    final_ns=(scenario.n_steps - 1) * step_nanoseconds(scenario.field.dt),
+                    context=self.context,
+                )
             )
             if live
             else None
@@ -125,8 +134,9 @@ class _Session:
 
     @property
     def listeners(self) -> int:
-        """Subscribers of field/state this session adds (the field waits for them)."""
-        return 1 + int(self.recorder is not None) + int(self.live is not None)
+        """Subscribers of field/state this session adds (the field waits for them; not the
+        live view, which subscribes only while a client watches)."""
+        return 1 + int(self.recorder is not None)
 
     def add(self, node: Any) -> Any:
         self.nodes.append(node)
@@ -166,7 +176,7 @@ class _Session:
 
     def drain_recorder(self, graph: Sequence[LockstepNode]) -> None:
         """Spin until the recorder and the live view hold every lockstep message ``graph``
-        sent (bounded).
+        sent on the topics they subscribe to (bounded).
 
         On the bus the nodes run ahead of their DDS deliveries. Those are taken in
         publishing order, so once the last lockstep messages are in, every earlier message
@@ -178,7 +188,10 @@ class _Session:
         sent: Counter[str] = sum((node.sent for node in graph), Counter())
         self.spin_until(
             lambda: all(
-                tap.taken[topic] >= count for tap in taps for topic, count in sent.items()
+                tap.taken[topic] >= count
+                for tap in taps
+                for topic, count in sent.items()
+                if topic in tap.subscribed
             ),
             time.monotonic() + MONITOR_GRACE,
         )
@@ -252,24 +265,24 @@ def run_in_process(
         if on_built is not None:
             on_built(graph)
 
+        essential = [node for node in graph if node.get_name() in ESSENTIAL_NODES]
+
         def over() -> bool:
-            failed = any(node.finished and node.exit_code for node in graph)
-            done = all(node.finished for node in graph) and session.monitor.steps.complete
+            failed = any(node.finished and node.exit_code for node in essential)
+            done = all(node.finished for node in essential) and session.monitor.steps.complete
             return failed or done
 
         session.spin_until(over, started + wall_timeout)
         session.drain_recorder(graph)
-        failures = [
-            f"{node.get_name()} exited with code {node.exit_code}"
-            for node in graph
-            if node.finished and node.exit_code
-        ]
+        ends = {node.get_name(): node.exit_code for node in graph if node.finished}
         return Outcome(
             session.monitor.steps.result(),
             session.monitor.steps.complete,
-            failures,
+            _failures(ends, essential=True),
             time.monotonic() - started,
             {node.get_name(): sum(node.rejected.values()) for node in graph},
+            list(session.monitor.events),
+            _failures(ends, essential=False),
         )
     finally:
         session.close()
@@ -372,10 +385,11 @@ def run_processes(
             ended_at: list[float] = []
 
             def over() -> bool:
-                codes = [process.poll() for process in processes.values()]
-                if any(code not in (None, 0) for code in codes):
+                codes = {name: process.poll() for name, process in processes.items()}
+                # An actuator that ends is a lost robot: the field and the coordinator go on.
+                if any(codes.get(name) not in (None, 0) for name in ESSENTIAL_NODES):
                     return True
-                if not all(code == 0 for code in codes):
+                if any(code is None for code in codes.values()):
                     return False
                 ended_at[:] = ended_at or [time.monotonic()]
                 # Every node is done: the monitor gets a moment for messages still in flight.
@@ -387,7 +401,11 @@ def run_processes(
             session.spin_until(over, started + wall_timeout)
             # A terminal's Ctrl-C reaches every process of the group, and a node may exit
             # before this process's executor has handled its own SIGINT: it is the same Ctrl-C.
-            if any(process.returncode == EXIT_INTERRUPTED for process in processes.values()):
+            if any(
+                process.returncode == EXIT_INTERRUPTED
+                for name, process in processes.items()
+                if name in ESSENTIAL_NODES
+            ):
                 raise KeyboardInterrupt
             ended = session.monitor.steps.complete  # else a node failed or time ran out
         except BaseException:
@@ -396,17 +414,31 @@ def run_processes(
         finally:
             _stop(processes, let_finish=ended)
             session.close()
-        failures = [
-            f"{name} exited with code {process.returncode}"
-            for name, process in processes.items()
-            if process.returncode != 0
-        ]
+        ends = {name: process.returncode for name, process in processes.items()}
         return Outcome(
             session.monitor.steps.result(),
             session.monitor.steps.complete,
-            failures,
+            _failures(ends, essential=True),
             time.monotonic() - started,
+            events=list(session.monitor.events),
+            robot_exits=_failures(ends, essential=False),
         )
+
+
+def _failures(exit_codes: Mapping[str, int], *, essential: bool) -> list[str]:
+    """One line per node of ``exit_codes`` (name -> code) that did not end with 0.
+
+    Args:
+        exit_codes: The nodes that ended, with their exit codes (negative: killed by signal).
+        essential: Only the field and the coordinator (else only the actuators).
+    """
+    lines = []
+    for name, code in exit_codes.items():
+        if code == 0 or (name in ESSENTIAL_NODES) != essential:
+            continue
+        how = f"killed by {signal.Signals(-code).name}" if code < 0 else f"exit code {code}"
+        lines.append(f"{name} ended early ({how})")
+    return lines
 
 
 def _stop(processes: Mapping[str, subprocess.Popen[bytes]], *, let_finish: bool) -> None:

@@ -9,11 +9,10 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterable
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
-from rclpy.qos import QoSProfile
-
-from fodiff_ros.qos import LATEST, LOCKSTEP
+if TYPE_CHECKING:  # the names import without rclpy: the headless driver's tools use them
+    from rclpy.qos import QoSProfile
 
 FIELD_NODE = "field"
 COORDINATOR_NODE = "coordinator"
@@ -25,6 +24,7 @@ FIELD_STATE_TOPIC = "/field/state"
 FIELD_IMAGE_TOPIC = "/field/image"
 COVERAGE_STATE_TOPIC = "/coverage/state"
 COVERAGE_MARKERS_TOPIC = "/coverage/markers"
+EVENTS_TOPIC = "/events"  # RunEvent: robots lost and rejoined, messages refused
 
 
 class Topic(NamedTuple):
@@ -66,12 +66,15 @@ def node_names(robot_ids: Iterable[int]) -> list[str]:
 
 def graph_topics(robot_count: int) -> dict[str, Topic]:
     """Every topic the graph of ``robot_count`` robots publishes, by absolute name."""
+    from fodiff_ros.qos import LATEST, LOCKSTEP  # noqa: PLC0415 (rclpy: only where QoS is used)
+
     topics = [
         Topic(CLOCK_TOPIC, "rosgraph_msgs/msg/Clock", LATEST),
         Topic(FIELD_STATE_TOPIC, "fodiff_msgs/msg/FieldState", LOCKSTEP),
         Topic(FIELD_IMAGE_TOPIC, "sensor_msgs/msg/Image", LATEST),
         Topic(COVERAGE_STATE_TOPIC, "fodiff_msgs/msg/CoverageState", LOCKSTEP),
         Topic(COVERAGE_MARKERS_TOPIC, "visualization_msgs/msg/MarkerArray", LATEST),
+        Topic(EVENTS_TOPIC, "fodiff_msgs/msg/RunEvent", LOCKSTEP),
     ]
     for robot_id in range(robot_count):
         topics += [

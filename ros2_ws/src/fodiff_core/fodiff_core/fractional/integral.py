@@ -64,7 +64,7 @@ class RLIntegral:
         """Build the operator; see ``make_integral``."""
         if not isinstance(spec, IntegralSpec):
             raise ParameterError(f"spec = {spec!r} is not one of IntegralSpec")
-        weights = INTEGRAL_METHODS[spec.method](spec.order, dt)   # validates dt
+        weights = INTEGRAL_METHODS[spec.method](spec.order, dt)  # validates dt
         self.spec = spec
         self._dt = float(dt)
         self._shape = check_shape("RLIntegral.shape", shape)

@@ -68,8 +68,9 @@ class OustaloupFilter:
                 f"band = {band!r} is not a pair (w_low, w_high) with 0 < w_low < w_high < pi/dt"
             )
         w_low = check_real("band[0]", band[0], low=0.0, low_open=True)
-        w_high = check_real("band[1]", band[1], low=w_low, high=math.pi / self.dt,
-                            low_open=True, high_open=True)
+        w_high = check_real(
+            "band[1]", band[1], low=w_low, high=math.pi / self.dt, low_open=True, high_open=True
+        )
         self.band = (w_low, w_high)
         self._shape = check_shape("OustaloupFilter.shape", shape)
         ratio = w_high / w_low

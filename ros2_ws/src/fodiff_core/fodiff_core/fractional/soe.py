@@ -124,8 +124,8 @@ def _laplace_soe(
     def error(soe: ExponentialSum) -> float:
         return float(np.max(np.abs(soe(grid) - exact) / exact))
 
-    log_s_max = float(np.log(gammainccinv(a, tol / 8.0) / t_min))   # upper tail <= tol/8
-    log_s_far = float(np.log(tol / 8.0 / t_max))                     # e^{-t s} = 1 - O(tol/8)
+    log_s_max = float(np.log(gammainccinv(a, tol / 8.0) / t_min))  # upper tail <= tol/8
+    log_s_far = float(np.log(tol / 8.0 / t_max))  # e^{-t s} = 1 - O(tol/8)
 
     def lattice(h: float) -> tuple[FloatArray, FloatArray]:
         first, last = int(np.ceil(log_s_far / h)), int(np.ceil(log_s_max / h))
@@ -149,8 +149,9 @@ def _laplace_soe(
     small = rates < 1.0 / t_max
     for count in range(2, _MAX_REFINEMENTS):
         nodes, masses = _gauss_rule(rates[small], weights[small], count)
-        soe = _frozen(np.concatenate((nodes, rates[~small])),
-                      np.concatenate((masses, weights[~small])))
+        soe = _frozen(
+            np.concatenate((nodes, rates[~small])), np.concatenate((masses, weights[~small]))
+        )
         if error(soe) <= 0.9 * tol:
             return soe
     raise FodiffError(f"SOE compression did not reach tolerance {tol} (a = {a})")

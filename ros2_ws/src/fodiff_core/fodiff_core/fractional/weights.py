@@ -20,7 +20,7 @@ from fodiff_core.errors import ParameterError, check_real
 from .soe import ExponentialSum, grunwald_soe, grunwald_weights, power_law_soe
 
 FloatArray = NDArray[np.float64]
-_SERIES_FROM = 4   # lag from which the trapezoid weights use their series
+_SERIES_FROM = 4  # lag from which the trapezoid weights use their series
 _SERIES_TERMS = 14
 
 
@@ -143,7 +143,7 @@ class TrapezoidWeights:
         direct = (m + 1.0) ** p - 2.0 * m**p + np.abs(m - 1.0) ** p
         u2 = 1.0 / np.maximum(m, 1.0) ** 2
         series = np.zeros_like(m)
-        for k in range(_SERIES_TERMS, 0, -1):   # Horner in 1/m^2 of Σ_k C(p, 2k) m^{-2k}
+        for k in range(_SERIES_TERMS, 0, -1):  # Horner in 1/m^2 of Σ_k C(p, 2k) m^{-2k}
             series = (series + binom(p, 2 * k)) * u2
         series *= 2.0 * m**p
         diff = np.where(m >= _SERIES_FROM, series, direct)

@@ -81,14 +81,16 @@ _Accumulators = dict[str, FloatArray]
 _WallRule = Callable[[Wall, npt.NDArray[np.intp], FloatArray, _Accumulators], None]
 
 
-def _add_neumann(wall: Wall, nodes: npt.NDArray[np.intp], lengths: FloatArray,
-                 acc: _Accumulators) -> None:
+def _add_neumann(
+    wall: Wall, nodes: npt.NDArray[np.intp], lengths: FloatArray, acc: _Accumulators
+) -> None:
     acc["robin_diag"][nodes] += wall.p2 * lengths
     acc["robin_const"][nodes] += wall.p1 * lengths
 
 
-def _add_dirichlet(wall: Wall, nodes: npt.NDArray[np.intp], lengths: FloatArray,
-                   acc: _Accumulators) -> None:
+def _add_dirichlet(
+    wall: Wall, nodes: npt.NDArray[np.intp], lengths: FloatArray, acc: _Accumulators
+) -> None:
     del lengths
     acc["value_sum"][nodes] += wall.value
     acc["value_count"][nodes] += 1.0
@@ -105,8 +107,9 @@ def assemble_boundary(grid: Grid, boundary: Boundary) -> BoundaryTerms:
     equation, only the amount). A corner between two Neumann walls gets both walls' terms.
     """
     size = (grid.ny + 1) * (grid.nx + 1)
-    acc = {name: np.zeros(size) for name in ("robin_diag", "robin_const", "value_sum",
-                                               "value_count")}
+    acc = {
+        name: np.zeros(size) for name in ("robin_diag", "robin_const", "value_sum", "value_count")
+    }
     for name, (nodes, lengths) in _wall_nodes(grid).items():
         wall: Wall = getattr(boundary, name)
         _WALL_RULES[wall.kind](wall, nodes, lengths, acc)

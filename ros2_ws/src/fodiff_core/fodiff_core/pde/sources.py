@@ -90,9 +90,7 @@ class PointSource:
 
     def __post_init__(self) -> None:
         if not isinstance(self.strength, ExponentialStrength):
-            raise ParameterError(
-                f"strength = {self.strength!r} is not one of ExponentialStrength"
-            )
+            raise ParameterError(f"strength = {self.strength!r} is not one of ExponentialStrength")
         if not isinstance(self.path, StaticPath | CircularPath):
             raise ParameterError(f"path = {self.path!r} is not one of StaticPath, CircularPath")
 

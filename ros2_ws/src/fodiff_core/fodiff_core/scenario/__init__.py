@@ -9,14 +9,16 @@ from fodiff_core.scenario.model import (
     RobotSettings,
     RunSettings,
     Scenario,
+    SensingSettings,
     SourceSettings,
     SpraySettings,
     WallSettings,
     parameter_specs,
     steps_in,
+    waypoint_rows,
 )
 from fodiff_core.scenario.params import ParamSpec, ParamType, ParamValue
-from fodiff_core.scenario.presets import PRESETS, preset, swarm
+from fodiff_core.scenario.presets import PRESETS, preset, swarm, with_run_options
 from fodiff_core.scenario.yaml_io import (
     export_presets,
     flat_parameters,
@@ -37,6 +39,7 @@ __all__ = [
     "RobotSettings",
     "RunSettings",
     "Scenario",
+    "SensingSettings",
     "SourceSettings",
     "SpraySettings",
     "WallSettings",
@@ -48,4 +51,6 @@ __all__ = [
     "scenario_yaml",
     "steps_in",
     "swarm",
+    "waypoint_rows",
+    "with_run_options",
 ]

@@ -204,6 +204,19 @@ class MotionSettings:
     max_accel: float = setting(
         0.0, "float", "acceleration limit h_acc (eq. 15), length/s^2; 0 = unlimited", low=0.0
     )
+    path: str = setting(
+        "cvt",
+        "str",
+        "motion: closed-loop towards the cell centroid (eq. 20) or open-loop along "
+        "motion.waypoints",
+        choices=("cvt", "waypoints"),
+    )
+    waypoints: str = setting(
+        "",
+        "str",
+        "open-loop path: rows 't, x0, y0, x1, y1, ...' (one point per robot) separated by ';', "
+        "times increasing from > 0 s, linear between, from robots.initial_positions at t = 0",
+    )
 
     def __post_init__(self) -> None:
         validate_section(self, "motion")
@@ -241,6 +254,86 @@ class CoverageSettings:
 
     def __post_init__(self) -> None:
         validate_section(self, "coverage")
+
+
+@dataclass(frozen=True)
+class SensingSettings:
+    """The static sensor network: a regular subset of the PDE grid's interior nodes."""
+
+    network_x: int = setting(
+        0,
+        "int",
+        "sensors per row of the network; network_x + 1 must divide field.nx; 0 = every "
+        "interior node (field.nx - 1)",
+        low=0,
+        high=999,
+    )
+    network_y: int = setting(
+        0,
+        "int",
+        "sensors per column of the network; network_y + 1 must divide field.ny; 0 = every "
+        "interior node (field.ny - 1)",
+        low=0,
+        high=999,
+    )
+    noise_std: float = setting(
+        0.0,
+        "float",
+        "standard deviation of the Gaussian noise on every sensor reading, concentration "
+        "(amount per area); 0 = exact readings",
+        low=0.0,
+    )
+    noise_seed: int = setting(
+        0, "int", "seed of the sensor noise (with the step number)", low=0, high=2**31 - 1
+    )
+    onboard: str = setting(
+        "off",
+        "str",
+        "spray law's reading: off (network mean, section 4.5), the robot's own sensor at "
+        "its position (point, bilinear) or the mean over a disc footprint",
+        choices=("off", "point", "footprint"),
+    )
+    onboard_radius: float = setting(
+        0.05,
+        "float",
+        "radius of the onboard footprint, length (no node inside: the point reading)",
+        low=0.0,
+        high=1.0,
+        low_open=True,
+    )
+
+    def __post_init__(self) -> None:
+        validate_section(self, "sensing")
+
+    def counts(self, nx: int, ny: int) -> tuple[int, int]:
+        """Sensors per row and per column over a grid of ``nx`` x ``ny`` subdivisions.
+
+        Raises:
+            ParameterError: a network finer than the grid, or one whose sensors do not all
+                fall on grid nodes (``network_x + 1`` must divide ``nx``, likewise y).
+        """
+        return (
+            _network_count("sensing.network_x", self.network_x, "field.nx", nx),
+            _network_count("sensing.network_y", self.network_y, "field.ny", ny),
+        )
+
+
+def _network_count(key: str, count: int, grid_key: str, subdivisions: int) -> int:
+    """Return ``count`` (0: ``subdivisions - 1``) if its sensors fall on interior grid nodes."""
+    if count == 0:
+        return subdivisions - 1
+    allowed = [n - 1 for n in range(2, subdivisions + 1) if subdivisions % n == 0]
+    if count > subdivisions - 1:
+        raise ParameterError(
+            f"{key} = {count} is finer than the grid: {grid_key} = {subdivisions} has "
+            f"{subdivisions - 1} interior nodes per line; allowed {allowed} or 0"
+        )
+    if subdivisions % (count + 1) != 0:
+        raise ParameterError(
+            f"{key} = {count} puts sensors between the grid nodes: {key} + 1 must divide "
+            f"{grid_key} = {subdivisions}; allowed {allowed} or 0"
+        )
+    return count
 
 
 @dataclass(frozen=True)
@@ -289,6 +382,56 @@ class RunSettings:
         validate_section(self, "run")
 
 
+def waypoint_rows(motion: MotionSettings, count: int) -> tuple[tuple[float, ...], ...]:
+    """The rows ``(t, x0, y0, ..., x_{m-1}, y_{m-1})`` of ``motion.waypoints``, validated.
+
+    Raises:
+        ParameterError: naming ``motion.waypoints``: rows given while ``motion.path`` is
+            ``cvt``, none while it is ``waypoints``, a row of the wrong length or not numbers,
+            times not increasing from > 0, or a point outside the unit square.
+    """
+    text = motion.waypoints.strip()
+    if motion.path != "waypoints":
+        if text:
+            raise ParameterError(
+                f"motion.waypoints is set but motion.path = {motion.path!r}; set motion.path "
+                "to 'waypoints' to follow it, or leave motion.waypoints empty"
+            )
+        return ()
+    width = 1 + 2 * count
+    shape = f"rows of {width} numbers (t, x0, y0, ..., x{count - 1}, y{count - 1}) separated by ';'"
+    if not text:
+        raise ParameterError(f"motion.waypoints is empty; motion.path = 'waypoints' needs {shape}")
+    rows = []
+    previous = 0.0
+    for number, line in enumerate(text.split(";")):
+        try:
+            row = tuple(float(item) for item in line.replace(",", " ").split())
+        except ValueError:
+            raise ParameterError(
+                f"motion.waypoints row {number} = {line.strip()!r} is not numbers; {shape}"
+            ) from None
+        if len(row) != width or not all(math.isfinite(value) for value in row):
+            raise ParameterError(
+                f"motion.waypoints row {number} = {line.strip()!r} has {len(row)} numbers; "
+                f"robots.count = {count} needs {shape}"
+            )
+        if not row[0] > previous:
+            raise ParameterError(
+                f"motion.waypoints row {number}: t = {row[0]!r} s is not after {previous!r} s; "
+                "times must increase (t = 0 is robots.initial_positions)"
+            )
+        outside = [value for value in row[1:] if not 0.0 <= value <= 1.0]
+        if outside:
+            raise ParameterError(
+                f"motion.waypoints row {number} (t = {row[0]!r} s): {outside[0]!r} is outside "
+                "the unit square; allowed range [0.0, 1.0]"
+            )
+        rows.append(row)
+        previous = row[0]
+    return tuple(rows)
+
+
 def steps_in(name: str, seconds: float, dt: float) -> int:
     """Return ``seconds / dt`` as an int, or raise ParameterError if it is not a whole number.
 
@@ -315,6 +458,7 @@ class Scenario:
     coverage: CoverageSettings = dataclasses.field(
         default_factory=CoverageSettings, metadata=SECTION
     )
+    sensing: SensingSettings = dataclasses.field(default_factory=SensingSettings, metadata=SECTION)
     robots: RobotSettings = dataclasses.field(default_factory=RobotSettings, metadata=SECTION)
     run: RunSettings = dataclasses.field(default_factory=RunSettings, metadata=SECTION)
 
@@ -325,6 +469,14 @@ class Scenario:
         if steps_in("control.cvt_period", self.control.cvt_period, dt) < 1:
             raise ParameterError(
                 f"control.cvt_period = {self.control.cvt_period!r} is shorter than field.dt"
+            )
+        waypoint_rows(self.motion, self.robots.count)
+        counts = self.sensing.counts(self.field.nx, self.field.ny)
+        if self.sensing.onboard != "off" and counts != (self.field.nx - 1, self.field.ny - 1):
+            raise ParameterError(
+                f"sensing.onboard = {self.sensing.onboard!r} needs the full sensor network "
+                f"(sensing.network_x = sensing.network_y = 0), not {counts[0]}x{counts[1]}: the "
+                "onboard reading is taken from the field's readings at the PDE grid's nodes"
             )
 
     @property

@@ -12,6 +12,7 @@ import numpy.typing as npt
 
 from fodiff_core.control import Robot, RobotBatch
 from fodiff_core.errors import StepOrderError, check_int
+from fodiff_core.openloop import WaypointPath
 from fodiff_core.scenario import Scenario
 from fodiff_core.system.builders import robot_params
 from fodiff_core.system.snapshots import ActuatorSnapshot, CoverageSnapshot, SprayCommandData
@@ -37,6 +38,9 @@ class ActuatorStep:
         self._robot = Robot(
             robot_params(scenario), scenario.field.dt, scenario.robots.positions()[robot_id]
         )
+        # motion.path = waypoints: the robot is where its path is (open loop); its spray law
+        # stays closed-loop (eq. 26 on its cell's mean).
+        self._path = WaypointPath.of(scenario, robot_id) if self._enabled else None
         self._step = 0
         self._motion: np.ndarray | None = None
 
@@ -47,11 +51,15 @@ class ActuatorStep:
 
     def state(self) -> ActuatorSnapshot:
         """Position, velocity and neutraliser sprayed at ``t_k``."""
+        position, velocity = self._robot.position_xy, self._robot.velocity_xy
+        if self._path is not None:
+            t = self._step * self.scenario.field.dt
+            position, velocity = self._path.position(t), self._path.velocity(t)
         return ActuatorSnapshot(
             step=self._step,
             robot_id=self.robot_id,
-            position=self._robot.position_xy,
-            velocity=self._robot.velocity_xy,
+            position=position,
+            velocity=velocity,
             sprayed=float(self._robot.sprayed),
         )
 
@@ -79,10 +87,12 @@ class ActuatorStep:
             )
         if self._motion is not None:
             raise StepOrderError(f"robot {self.robot_id}: control called twice at step {step}")
-        position = self._robot.position_xy
+        position = self._robot.position_xy if self._path is None else self.state().position
         if self._enabled:
             command = self._robot.control(self._robot.t, centroid, mass, mean)
             self._motion, rate = command.motion, float(command.spray_rate)
+            if self._path is not None:  # the path moves the robot, not the motion law
+                self._motion = np.zeros(2)
         else:
             self._motion, rate = np.zeros(2), 0.0
         return SprayCommandData(step=step, robot_id=self.robot_id, position=position, rate=rate)
@@ -120,6 +130,14 @@ class ActuatorBatch:
         self._robots = RobotBatch(
             robot_params(scenario), scenario.field.dt, scenario.robots.positions()
         )
+        # motion.path = waypoints: each robot is where its path is (open loop), as in
+        # ActuatorStep; the spray laws stay closed-loop.
+        self._paths = (
+            [WaypointPath.of(scenario, robot_id) for robot_id in range(self._robots.robots)]
+            if self._enabled
+            else []
+        )
+        self._open_loop = any(path is not None for path in self._paths)
         self._step = 0
         self._motion: np.ndarray | None = None
 
@@ -131,19 +149,31 @@ class ActuatorBatch:
     def states(self) -> dict[int, ActuatorSnapshot]:
         """Every robot's ActuatorState(k), by robot id."""
         robots = self._robots
-        positions = robots.positions.tolist()
-        velocities = robots.velocities.tolist()
+        positions, velocities = self._kinematics()
         sprayed = robots.sprayed.tolist()
         return {
             robot_id: ActuatorSnapshot(
                 step=self._step,
                 robot_id=robot_id,
-                position=(positions[robot_id][0], positions[robot_id][1]),
-                velocity=(velocities[robot_id][0], velocities[robot_id][1]),
+                position=positions[robot_id],
+                velocity=velocities[robot_id],
                 sprayed=sprayed[robot_id],
             )
             for robot_id in range(robots.robots)
         }
+
+    def _kinematics(self) -> tuple[list[tuple[float, float]], list[tuple[float, float]]]:
+        """Each robot's position and velocity at ``t_k``: its path's, or its dynamics'."""
+        robots = self._robots
+        positions = [(x, y) for x, y in robots.positions.tolist()]
+        velocities = [(x, y) for x, y in robots.velocities.tolist()]
+        if self._open_loop:
+            t = self._step * self.scenario.field.dt
+            for robot_id, path in enumerate(self._paths):
+                if path is not None:
+                    positions[robot_id] = path.position(t)
+                    velocities[robot_id] = path.velocity(t)
+        return positions, velocities
 
     def control(
         self, step: int, coverage: CoverageSnapshot, live: Sequence[int]
@@ -164,7 +194,7 @@ class ActuatorBatch:
             raise StepOrderError(f"control called twice at step {step}")
         robots = self._robots
         positions = robots.positions
-        where = positions.tolist()
+        where = self._kinematics()[0]
         if self._enabled:
             centroids = positions.copy()
             masses = np.ones(robots.robots)
@@ -176,13 +206,17 @@ class ActuatorBatch:
                 means[robot_id] = cell.mean
             command = robots.control(robots.t, centroids, masses, means)
             self._motion, rates = command.motion, command.spray_rates.tolist()
+            if self._open_loop:  # the paths move those robots, not the motion law
+                for robot_id, path in enumerate(self._paths):
+                    if path is not None:
+                        self._motion[robot_id] = 0.0
         else:
             self._motion, rates = np.zeros((robots.robots, 2)), [0.0] * robots.robots
         return [
             SprayCommandData(
                 step=step,
                 robot_id=robot_id,
-                position=(where[robot_id][0], where[robot_id][1]),
+                position=where[robot_id],
                 rate=rates[robot_id],
             )
             for robot_id in live
