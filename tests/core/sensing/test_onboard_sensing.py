@@ -16,9 +16,12 @@ GRID = Grid(30, 30)
 NODES = GRID.sensor_positions()
 
 
-def _onboard(kind: str, radius: float = 0.05) -> Scenario:
+def _onboard(kind: str, radius: float = 0.05, network: int = 0) -> Scenario:
     base = short("static")
-    return dataclasses.replace(base, sensing=SensingSettings(onboard=kind, onboard_radius=radius))
+    sensing = SensingSettings(
+        network_x=network, network_y=network, onboard=kind, onboard_radius=radius
+    )
+    return dataclasses.replace(base, sensing=sensing)
 
 
 def test_the_point_reading_interpolates_a_linear_field_exactly():
@@ -81,11 +84,39 @@ def test_onboard_sensing_with_a_tiny_radius_sprays_less_than_the_network():
         ({"sensing.onboard": "disc"}, r"sensing\.onboard = 'disc'.*'off', 'point', 'footprint'"),
         ({"sensing.onboard_radius": 0.0}, r"sensing\.onboard_radius = 0\.0 is outside"),
         (
-            {"sensing.onboard": "point", "sensing.network_x": 9},
-            r"sensing\.onboard = 'point' needs the full sensor network .* not 9x29",
+            {"sensing.onboard": "point", "sensing.network_x": 30},
+            r"sensing\.network_x = 30 is finer than the grid: field\.nx = 30 has 29 interior",
+        ),
+        (
+            {"sensing.onboard": "footprint", "sensing.network_y": 31},
+            r"sensing\.network_y = 31 is finer than the grid: field\.ny = 30",
         ),
     ],
 )
 def test_bad_onboard_keys_are_refused_naming_the_key(flat, message):
     with pytest.raises(ParameterError, match=message):
         Scenario.from_parameters(flat)
+
+
+def test_onboard_sensing_over_a_9x9_network_reads_the_networks_sensors():
+    scenario = _onboard("point", network=9)
+    coarse = Grid(10, 10)
+    sensor = OnboardSensor.of(scenario)
+    assert sensor == OnboardSensor(coarse, "point", 0.05)
+    sensors = np.exp(3.0 * coarse.sensor_positions()[:, 0])  # 81 readings, as FieldState's
+    positions = {0: (0.3, 0.3), 1: (0.71, 0.64)}
+    snapshot = CoordinatorStep(scenario).update(0, sensors, positions)
+    expected = OnboardSensor(coarse).read(sensors, np.array(list(positions.values())))
+    assert [cell.mean for cell in snapshot.cells] == (expected * (GRID.hx * GRID.hy)).tolist()
+    linear = 1.0 + 2.0 * coarse.sensor_positions()[:, 0]  # interpolated exactly between sensors
+    assert OnboardSensor(coarse).read(linear, np.array([[0.45, 0.5]])) == pytest.approx([1.9])
+
+
+def test_onboard_sensing_with_a_9x9_network_runs_and_sprays_on_its_own_reading():
+    full = driver.run(_onboard("point"))
+    coarse = driver.run(_onboard("point", network=9))
+    k_on = 250
+    assert np.all(coarse.spray_rates[k_on + 1 :] < 0)
+    assert not np.array_equal(coarse.spray_rates, full.spray_rates)
+    # the robots start on no sensor of the 9x9 network: interpolated between its sensors
+    assert np.array_equal(coarse.amount[: k_on + 1], full.amount[: k_on + 1])

@@ -36,6 +36,7 @@
       spray_sigma: 0.05  # standard deviation of the gaussian footprint, length
       spray_radius: 0.05  # radius of the disc footprint, length
       clip_negative: true  # clip phi at 0 after each step (the clipped amount is reported as wasted)
+      initial: ""  # phi at t = 0, concentration: empty = 0; an expression of x and y (numbers, + - * / **, pi, e, abs, arctan, cos, cosh, exp, log, sin, sinh, sqrt, tan, tanh), e.g. '2.0*exp(-((x-0.5)**2+(y-0.5)**2)/0.01)'; or a .npy file of shape (ny+1, nx+1), a relative path from the working directory
     source:
       kind: "static"  # point source at (x, y), on the circle of eq. (29), or none
       amplitude: 20.0  # source strength at t = 0, amount/s
@@ -46,6 +47,7 @@
       cy: 0.2  # moving source: circle centre y (eq. 29), length
       radius: 0.3  # moving source: circle radius (eq. 29), length
       period: 50.0  # moving source: period of one turn (eq. 29), s
+      extra: ""  # more point sources, besides source.kind's: a YAML list of maps with the keys kind (static or moving), amplitude, rate, x, y, cx, cy, radius, period (left out: the defaults above), e.g. '[{kind: static, x: 0.2, y: 0.7, amplitude: 10.0}]'
     control:
       enabled: false  # move and spray the robots (false: uncontrolled run)
       t_on: 1.0  # time control starts (section 5.2), s
@@ -75,7 +77,7 @@
       network_y: 0  # sensors per column of the network; network_y + 1 must divide field.ny; 0 = every interior node (field.ny - 1)
       noise_std: 0.0  # standard deviation of the Gaussian noise on every sensor reading, concentration (amount per area); 0 = exact readings
       noise_seed: 0  # seed of the sensor noise (with the step number)
-      onboard: "off"  # spray law's reading: off (network mean, section 4.5), the robot's own sensor at its position (point, bilinear) or the mean over a disc footprint
+      onboard: "off"  # spray law's reading: off (network mean, section 4.5), the robot's own, from the network's readings: at its position (point, bilinear) or their mean over a disc footprint
       onboard_radius: 0.05  # radius of the onboard footprint, length (no node inside: the point reading)
     robots:
       count: 4  # number of robots m

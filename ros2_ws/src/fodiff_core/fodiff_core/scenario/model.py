@@ -11,11 +11,17 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import math
+import os
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+import numpy.typing as npt
+
 from fodiff_core.errors import ParameterError
+from fodiff_core.pde.grid import Grid
+from fodiff_core.pde.initial import initial_field, is_file
 from fodiff_core.scenario.params import (
     SECTION,
     ParamSpec,
@@ -25,6 +31,7 @@ from fodiff_core.scenario.params import (
     validate_section,
     walk,
 )
+from fodiff_core.scenario.sources import extra_source_items
 
 
 @dataclass(frozen=True)
@@ -114,9 +121,33 @@ class FieldSettings:
     clip_negative: bool = setting(
         True, "bool", "clip phi at 0 after each step (the clipped amount is reported as wasted)"
     )
+    initial: str = setting(
+        "",
+        "str",
+        "phi at t = 0, concentration: empty = 0; an expression of x and y (numbers, "
+        "+ - * / **, pi, e, abs, arctan, cos, cosh, exp, log, sin, sinh, sqrt, tan, tanh), "
+        "e.g. '2.0*exp(-((x-0.5)**2+(y-0.5)**2)/0.01)'; or a .npy file of shape "
+        "(ny+1, nx+1), a relative path from the working directory",
+    )
 
     def __post_init__(self) -> None:
         validate_section(self, "field")
+        if is_file(self.initial):  # every node then reads the same file, wherever it runs
+            object.__setattr__(self, "initial", os.path.abspath(self.initial.strip()))
+        self.initial_phi()  # refuse a bad initial field at start
+
+    def initial_phi(self) -> npt.NDArray[np.float64] | None:
+        """phi at t = 0 on the grid's nodes (``field.initial``), None for the default 0.
+
+        Raises:
+            ParameterError: naming ``field.initial`` (``pde.initial.initial_field``).
+        """
+        if not self.initial.strip():
+            return None
+        grid = Grid(self.nx, self.ny)
+        return initial_field(
+            self.initial, grid, key="field.initial", nonnegative=self.clip_negative
+        )
 
 
 @dataclass(frozen=True)
@@ -145,9 +176,31 @@ class SourceSettings:
     period: float = setting(
         50.0, "float", "moving source: period of one turn (eq. 29), s", low=0.0, low_open=True
     )
+    extra: str = setting(
+        "",
+        "str",
+        "more point sources, besides source.kind's: a YAML list of maps with the keys kind "
+        "(static or moving), amplitude, rate, x, y, cx, cy, radius, period (left out: the "
+        "defaults above), e.g. '[{kind: static, x: 0.2, y: 0.7, amplitude: 10.0}]'",
+    )
 
     def __post_init__(self) -> None:
         validate_section(self, "source")
+        if self.extra.strip():  # the list is validated here, at start
+            extra_source_items(self.extra, _DEFAULT_SOURCE)
+
+    def sources(self) -> tuple[tuple[str, SourceSettings], ...]:
+        """Every point source as (the key naming it in errors, its settings): ``source``
+        unless ``kind`` is ``none``, then ``source.extra[0]``, ``source.extra[1]``, ..."""
+        single = () if self.kind == "none" else (("source", dataclasses.replace(self, extra="")),)
+        extra = extra_source_items(self.extra, _DEFAULT_SOURCE)
+        return single + tuple(
+            (f"source.extra[{number}]", dataclasses.replace(_DEFAULT_SOURCE, **changes))
+            for number, changes in enumerate(extra)
+        )
+
+
+_DEFAULT_SOURCE = SourceSettings()
 
 
 @dataclass(frozen=True)
@@ -289,8 +342,9 @@ class SensingSettings:
     onboard: str = setting(
         "off",
         "str",
-        "spray law's reading: off (network mean, section 4.5), the robot's own sensor at "
-        "its position (point, bilinear) or the mean over a disc footprint",
+        "spray law's reading: off (network mean, section 4.5), the robot's own, from the "
+        "network's readings: at its position (point, bilinear) or their mean over a disc "
+        "footprint",
         choices=("off", "point", "footprint"),
     )
     onboard_radius: float = setting(
@@ -471,13 +525,7 @@ class Scenario:
                 f"control.cvt_period = {self.control.cvt_period!r} is shorter than field.dt"
             )
         waypoint_rows(self.motion, self.robots.count)
-        counts = self.sensing.counts(self.field.nx, self.field.ny)
-        if self.sensing.onboard != "off" and counts != (self.field.nx - 1, self.field.ny - 1):
-            raise ParameterError(
-                f"sensing.onboard = {self.sensing.onboard!r} needs the full sensor network "
-                f"(sensing.network_x = sensing.network_y = 0), not {counts[0]}x{counts[1]}: the "
-                "onboard reading is taken from the field's readings at the PDE grid's nodes"
-            )
+        self.sensing.counts(self.field.nx, self.field.ny)
 
     @property
     def n_steps(self) -> int:

@@ -80,8 +80,11 @@ def field_model(scenario: Scenario) -> FieldModel:
 
 
 def point_sources(scenario: Scenario) -> tuple[PointSource, ...]:
-    """The pollution sources ``f_d`` of the scenario (none, static, or eq. 29-30)."""
-    return SOURCES[scenario.source.kind](scenario.source)
+    """The pollution sources ``f_d`` of the scenario: ``source.*``'s (none, static, or eqs.
+    29-30), then each of ``source.extra``; their inflows add up in eq. (10)."""
+    return tuple(
+        point for _, source in scenario.source.sources() for point in SOURCES[source.kind](source)
+    )
 
 
 def check_sources_in_square(scenario: Scenario, n_steps: int) -> None:
@@ -94,14 +97,16 @@ def check_sources_in_square(scenario: Scenario, n_steps: int) -> None:
         ParameterError: the first time t_k, k <= n_steps, at which a source is outside.
     """
     dt = scenario.field.dt
-    for number, source in enumerate(point_sources(scenario)):
+    for (key, settings), source in zip(
+        scenario.source.sources(), point_sources(scenario), strict=True
+    ):
         if isinstance(source.path, StaticPath):
             continue  # checked when built
         for k in range(n_steps + 1):
             x, y = source.path.position(k * dt)
             if not (0.0 <= x <= 1.0 and 0.0 <= y <= 1.0):
                 raise ParameterError(
-                    f"source {number} ({scenario.source.kind}) leaves the unit square at "
+                    f"{key} ({settings.kind}) leaves the unit square at "
                     f"t = {k * dt:.6g} s, at ({x:.6g}, {y:.6g}); the run lasts "
                     f"{n_steps * dt:.6g} s: allowed run.duration <= {(k - 1) * dt:.6g} s for "
                     "this path, or a path inside [0, 1] x [0, 1]"

@@ -16,7 +16,7 @@ class FieldStep:
     """Owns the field of eq. (10); publishes its state at ``t_k`` and advances it on sprays."""
 
     def __init__(self, scenario: Scenario, n_steps: int | None = None) -> None:
-        """Set up phi = 0 at t = 0 with the scenario's sources, for a run of ``n_steps``.
+        """Set up phi at t = 0 (``field.initial``) and the sources, for a run of ``n_steps``.
 
         Raises:
             ParameterError: a source leaves the unit square within the run (``n_steps``,
@@ -25,7 +25,9 @@ class FieldStep:
         self.n_steps = scenario.n_steps if n_steps is None else n_steps
         check_sources_in_square(scenario, self.n_steps)
         self.scenario = scenario
-        self._solver = FieldSolver(field_model(scenario), point_sources(scenario))
+        self._solver = FieldSolver(
+            field_model(scenario), point_sources(scenario), scenario.field.initial_phi()
+        )
         self._network = SensorNetwork.of(scenario)
         self._noise = SensorNoise.of(scenario)
 
