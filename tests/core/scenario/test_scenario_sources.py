@@ -80,6 +80,10 @@ def test_the_extra_sources_and_initial_field_round_trip_through_a_parameter_file
     path = tmp_path / "scenario.yaml"
     path.write_text(scenario_yaml(scenario), encoding="utf-8")
     assert load_scenario(path) == scenario
+    block = Scenario.from_parameters({"source.extra": "- {kind: static, x: 0.2}\n- kind: moving\n"})
+    path.write_text(scenario_yaml(block), encoding="utf-8")  # written with \n escapes
+    assert load_scenario(path) == block
+    assert len(point_sources(load_scenario(path))) == 3
 
 
 def test_a_relative_npy_path_is_made_absolute_where_the_scenario_is_read(tmp_path: Path):
