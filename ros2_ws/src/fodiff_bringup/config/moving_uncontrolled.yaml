@@ -30,8 +30,10 @@
           p1: 0.0  # Neumann/Robin constant P1, concentration per length
           p2: 0.0  # Robin coefficient P2, 1 per length
           value: 0.0  # Dirichlet value, concentration (amount per area)
-      history: "soe"  # memory of the L1 scheme: full history or sum of exponentials
+      history: "soe"  # tempered derivative: L1 with full history or sum of exponentials, or Oustaloup's filter (section 5.1)
       soe_tolerance: 1.0e-09  # relative kernel error of the SOE history, 1
+      oustaloup_band: [0.001, 1000.0]  # band [w_low, w_high] of the field's Oustaloup filter (field.history: oustaloup), rad/s, 0 < w_low < w_high
+      oustaloup_order: 11  # zero/pole pairs of the field's Oustaloup filter
       spray_shape: "gaussian"  # spray footprint g of eq. (10), unit integral
       spray_sigma: 0.05  # standard deviation of the gaussian footprint, length
       spray_radius: 0.05  # radius of the disc footprint, length
@@ -51,7 +53,9 @@
       t_on: 1.0  # time control starts (section 5.2), s
       cvt_period: 0.2  # period of the centroid (Lloyd) refresh, s
       unit: "nodal"  # controller input: nodal amount h^2 phi or density phi
-      integral_method: "trapezoid"  # quadrature of the RL integrals of eqs. (20), (26)
+      integral_method: "trapezoid"  # RL integrals of eqs. (20), (26): product trapezoid, Grunwald-Letnikov or Oustaloup's filter (section 5.1)
+      oustaloup_band: [0.001, 500.0]  # band [w_low, w_high] of the controllers' Oustaloup filters (control.integral_method: oustaloup), rad/s, 0 < w_low < w_high < pi/field.dt
+      oustaloup_order: 11  # zero/pole pairs of the controllers' Oustaloup filters
     motion:
       order: "second"  # robot dynamics: second order l'' = u (eq. 17) or first order l' = u
       hv: 1.0  # viscous coefficient h_v (eq. 18), 1/s

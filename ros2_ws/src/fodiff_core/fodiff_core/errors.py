@@ -84,6 +84,23 @@ def check_int(name: str, value: Any, *, low: int | None = None, high: int | None
     return int(value)
 
 
+def check_band(name: str, band: Any, high: float = math.inf) -> tuple[float, float]:
+    """Return a frequency band as the pair ``(w_low, w_high)``, ``0 < w_low < w_high < high``.
+
+    The message names ``name``, or ``name[0]``/``name[1]`` for a bad entry, e.g.
+    ``band[1] = 400.0 is outside the allowed range (1.0, 314.159...)``.
+    """
+    if not isinstance(band, (tuple, list)) or len(band) != 2:
+        raise ParameterError(
+            f"{name} = {band!r} is not a pair (w_low, w_high) with 0 < w_low < w_high < {high!r}"
+        )
+    w_low = check_real(f"{name}[0]", band[0], low=0.0, low_open=True)
+    w_high = check_real(
+        f"{name}[1]", band[1], low=w_low, high=high, low_open=True, high_open=math.isfinite(high)
+    )
+    return w_low, w_high
+
+
 def check_finite_array(name: str, array: np.ndarray, allowed: str) -> None:
     """Raise ParameterError naming the first non-finite entry of ``array`` and its index."""
     finite = np.isfinite(array)

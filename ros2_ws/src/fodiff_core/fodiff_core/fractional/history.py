@@ -6,6 +6,8 @@ from dataclasses import dataclass
 
 from fodiff_core.errors import check_real
 
+from .oustaloup import OustaloupHistory
+
 
 @dataclass(frozen=True)
 class ExactHistory:
@@ -33,4 +35,4 @@ class SOEHistory:
         check_real("SOEHistory.t_max", self.t_max, low=0.0, low_open=True)
 
 
-HistoryMode = ExactHistory | SOEHistory
+HistoryMode = ExactHistory | SOEHistory | OustaloupHistory

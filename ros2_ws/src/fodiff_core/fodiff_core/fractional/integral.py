@@ -1,6 +1,7 @@
 """Riemann-Liouville fractional integral (eq. 3) of a sampled signal.
 
-The integral terms of the FOPI controllers (eqs. 9, 20, 26) are built with ``make_integral``.
+The integral terms of the FOPI controllers (eqs. 9, 20, 26) are built with ``make_integral``:
+by a quadrature (``RLIntegral``) or by Oustaloup's filter (``OustaloupIntegral``).
 """
 
 from __future__ import annotations
@@ -17,6 +18,8 @@ from fodiff_core.errors import ParameterError, check_choice, check_real
 
 from .convolution import make_convolution
 from .history import ExactHistory, HistoryMode, SOEHistory
+from .oustaloup import OustaloupHistory
+from .oustaloup_integral import OustaloupIntegral
 from .samples import as_sample, check_shape
 from .weights import ConvolutionWeights, GrunwaldWeights, TrapezoidWeights
 
@@ -26,6 +29,7 @@ FloatArray = NDArray[np.float64]
 INTEGRAL_METHODS: Mapping[str, Callable[[float, float], ConvolutionWeights]] = MappingProxyType(
     {"grunwald": GrunwaldWeights, "trapezoid": TrapezoidWeights}
 )
+OUSTALOUP = "oustaloup"  # the method realising I^β by Oustaloup's filter (section 5.1)
 
 
 @dataclass(frozen=True)
@@ -34,9 +38,11 @@ class IntegralSpec:
 
     Attributes:
         order: β in (0, 1]; 1 is the ordinary integral.
-        method: ``"trapezoid"`` (product trapezoid, order 2; β = 1: the trapezoid rule) or
-            ``"grunwald"`` (Grünwald-Letnikov, order 1; β = 1: the backward rectangle sum).
-        history: ``ExactHistory()`` or ``SOEHistory(...)``.
+        method: ``"trapezoid"`` (product trapezoid, order 2; β = 1: the trapezoid rule),
+            ``"grunwald"`` (Grünwald-Letnikov, order 1; β = 1: the backward rectangle sum)
+            or ``"oustaloup"`` (Oustaloup's filter of ``s^{-β}``, β < 1).
+        history: ``ExactHistory()`` or ``SOEHistory(...)``; for ``"oustaloup"`` the
+            filter's ``OustaloupHistory(band, order)``.
     """
 
     order: float
@@ -44,12 +50,20 @@ class IntegralSpec:
     history: HistoryMode = field(default_factory=ExactHistory)
 
     def __post_init__(self) -> None:
-        check_real("IntegralSpec.order", self.order, low=0.0, high=1.0, low_open=True)
-        check_choice("IntegralSpec.method", self.method, tuple(sorted(INTEGRAL_METHODS)))
-        if not isinstance(self.history, (ExactHistory, SOEHistory)):
+        check_choice("IntegralSpec.method", self.method, (*sorted(INTEGRAL_METHODS), OUSTALOUP))
+        oustaloup = self.method == OUSTALOUP  # its filter realises s^{-β} for β < 1 only
+        check_real(
+            "IntegralSpec.order", self.order, low=0.0, high=1.0, low_open=True, high_open=oustaloup
+        )
+        histories, names = (
+            ((OustaloupHistory,), "OustaloupHistory(...)")
+            if oustaloup
+            else ((ExactHistory, SOEHistory), "ExactHistory(), SOEHistory(...)")
+        )
+        if not isinstance(self.history, histories):
             raise ParameterError(
-                f"IntegralSpec.history = {self.history!r} is not one of "
-                "ExactHistory(), SOEHistory(...)"
+                f"IntegralSpec.history = {self.history!r} is not one of {names} "
+                f"(method {self.method!r})"
             )
 
 
@@ -120,10 +134,14 @@ class RLIntegral:
         return result
 
 
-def make_integral(spec: IntegralSpec, dt: float, shape: tuple[int, ...] = ()) -> RLIntegral:
+def make_integral(
+    spec: IntegralSpec, dt: float, shape: tuple[int, ...] = ()
+) -> RLIntegral | OustaloupIntegral:
     """Return a streaming RL integral of ``spec.order`` for samples of ``shape`` every ``dt``.
 
     Raises:
-        ParameterError: ``dt <= 0`` or a bad shape.
+        ParameterError: ``dt <= 0``, a bad shape, or an Oustaloup band reaching ``π/dt``.
     """
+    if spec.method == OUSTALOUP:
+        return OustaloupIntegral(spec, dt, shape)
     return RLIntegral(spec, dt, shape)

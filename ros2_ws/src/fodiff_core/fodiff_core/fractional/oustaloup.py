@@ -1,20 +1,63 @@
-"""Oustaloup's recursive approximation of ``s^ν`` (section 5.1), discretised by Tustin."""
+"""Oustaloup's recursive approximation of ``s^ν`` (section 5.1): its zeros and poles, the
+band and order of the approximation as a history mode, and the Tustin-discretised filter."""
 
 from __future__ import annotations
 
 import importlib
 import math
+from dataclasses import dataclass
 from types import ModuleType
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fodiff_core.errors import ParameterError, check_int, check_real
+from fodiff_core.errors import check_band, check_int, check_real
 
 from .samples import as_sample, check_shape
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
+_MAX_ORDER = 60
+
+
+def oustaloup_zpk(
+    nu: float, band: tuple[float, float], order: int
+) -> tuple[FloatArray, FloatArray, float]:
+    """Oustaloup's ``s^ν ≈ k Π_{i=1}^{N} (s + ω'_i) / (s + ω_i)`` as ``(ω', ω, k)``.
+
+    ``ω'_i = ω_b r^{(2i-1-ν)/(2N)}``, ``ω_i = ω_b r^{(2i-1+ν)/(2N)}``, ``r = ω_h/ω_b``,
+    ``k = ω_h^ν``: the zeros are ``-ω'``, the poles ``-ω`` (both increasing), for a band and
+    order already checked.
+    """
+    w_low, w_high = band
+    ratio = w_high / w_low
+    i = np.arange(1, order + 1)
+    zeros = w_low * ratio ** ((2 * i - 1 - nu) / (2 * order))
+    poles = w_low * ratio ** ((2 * i - 1 + nu) / (2 * order))
+    return zeros, poles, w_high**nu
+
+
+@dataclass(frozen=True)
+class OustaloupHistory:
+    """Oustaloup realisation: the operator's memory is the state of Oustaloup's filter.
+
+    The paper's platform realises both the PDE's derivative and the controllers' integrals
+    with Oustaloup filters (section 5.1). An operator in this mode replaces its kernel by the
+    filter of ``order`` zero/pole pairs approximating ``s^ν`` over ``band``: one state per
+    pair and sample, O(order) work per step at any time, accurate inside the band only.
+
+    Attributes:
+        band: ``(ω_b, ω_h)``, rad/s, ``0 < ω_b < ω_h`` (the Tustin filter of the controllers
+            also needs ``ω_h < π/dt``).
+        order: number N of zero/pole pairs, in [1, 60].
+    """
+
+    band: tuple[float, float] = (1e-3, 1e3)
+    order: int = 11
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "band", check_band("OustaloupHistory.band", self.band))
+        check_int("OustaloupHistory.order", self.order, low=1, high=_MAX_ORDER)
 
 
 def _signal() -> ModuleType:
@@ -30,8 +73,7 @@ class OustaloupFilter:
     """Streaming filter approximating ``s^ν`` (``ν < 0``: the ``s^{-β}`` of eq. (8)).
 
     ``G(s) = ω_h^ν Π_{i=1}^{N} (s + ω'_i) / (s + ω_i)`` with zeros and poles spread
-    geometrically over the band, ``ω'_i = ω_b r^{(2i-1-ν)/(2N)}``,
-    ``ω_i = ω_b r^{(2i-1+ν)/(2N)}``, ``r = ω_h/ω_b``; mapped to discrete time by the bilinear
+    geometrically over the band (``oustaloup_zpk``); mapped to discrete time by the bilinear
     (Tustin) transform and run as second-order sections from rest. Same ``update``/``value``
     API as the other operators: the first sample is ``f(t_0)``.
 
@@ -61,27 +103,14 @@ class OustaloupFilter:
             ParameterError: a parameter outside its range.
         """
         self.nu = check_real("nu", nu, low=-1.0, high=1.0, low_open=True, high_open=True)
-        self.order = check_int("order", order, low=1, high=60)
+        self.order = check_int("order", order, low=1, high=_MAX_ORDER)
         self.dt = check_real("dt", dt, low=0.0, low_open=True)
-        if not isinstance(band, tuple) or len(band) != 2:
-            raise ParameterError(
-                f"band = {band!r} is not a pair (w_low, w_high) with 0 < w_low < w_high < pi/dt"
-            )
-        w_low = check_real("band[0]", band[0], low=0.0, low_open=True)
-        w_high = check_real(
-            "band[1]", band[1], low=w_low, high=math.pi / self.dt, low_open=True, high_open=True
-        )
-        self.band = (w_low, w_high)
+        self.band = check_band("band", band, high=math.pi / self.dt)
         self._shape = check_shape("OustaloupFilter.shape", shape)
-        ratio = w_high / w_low
-        i = np.arange(1, self.order + 1)
-        zeros = -w_low * ratio ** ((2 * i - 1 - self.nu) / (2 * self.order))
-        poles = -w_low * ratio ** ((2 * i - 1 + self.nu) / (2 * self.order))
-        self.zpk = (zeros, poles, w_high**self.nu)
+        zeros, poles, gain = oustaloup_zpk(self.nu, self.band, self.order)
+        self.zpk = (-zeros, -poles, gain)
         signal = _signal()
-        self._sos = signal.zpk2sos(
-            *signal.bilinear_zpk(zeros, poles, w_high**self.nu, fs=1.0 / self.dt)
-        )
+        self._sos = signal.zpk2sos(*signal.bilinear_zpk(-zeros, -poles, gain, fs=1.0 / self.dt))
         self._state = np.zeros((self._sos.shape[0], 2, *self._shape))
         self._value = np.zeros(self._shape)
 
@@ -102,7 +131,14 @@ class OustaloupFilter:
         Raises:
             ParameterError: the sample has the wrong shape or a non-finite entry.
         """
-        value = as_sample("OustaloupFilter.update(sample)", sample, self._shape)
+        return self.advance(as_sample("OustaloupFilter.update(sample)", sample, self._shape))
+
+    def advance(self, value: FloatArray) -> FloatArray:
+        """``update`` for a sample its caller has checked: float64, finite, of the shape.
+
+        Returns a copy of the new value. sosfilt runs each element's recursion on its own,
+        so an array gives its elements' scalar results bit for bit.
+        """
         output, self._state = _signal().sosfilt(
             self._sos, value[np.newaxis], axis=0, zi=self._state
         )

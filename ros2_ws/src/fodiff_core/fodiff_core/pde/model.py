@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from fodiff_core.errors import ParameterError, check_real
-from fodiff_core.fractional import ExactHistory, HistoryMode, SOEHistory
+from fodiff_core.fractional import ExactHistory, HistoryMode, OustaloupHistory, SOEHistory
 from fodiff_core.pde.boundary import Boundary
 from fodiff_core.pde.grid import Grid
 from fodiff_core.pde.spray import SprayShape
@@ -31,7 +31,8 @@ class FieldModel:
         dt: Time step, > 0.
         grid: The vertex-centred grid.
         boundary: The wall conditions.
-        history: How the L1 scheme keeps its history (exact, or sum-of-exponentials).
+        history: How the L1 scheme keeps its history (exact, or sum-of-exponentials), or
+            ``OustaloupHistory``: Oustaloup's filter instead of the L1 scheme.
         spray_shape: The shape function g of the sprays.
         clip_negative: Clip phi at 0 after each step and count the clipped amount as
             wasted neutraliser; ``False`` lets phi go negative (faithful to eq. 10).
@@ -54,6 +55,6 @@ class FieldModel:
         check_real("dt", self.dt, low=0.0, low_open=True)
         _check_type("grid", self.grid, (Grid,))
         _check_type("boundary", self.boundary, (Boundary,))
-        _check_type("history", self.history, (ExactHistory, SOEHistory))
+        _check_type("history", self.history, (ExactHistory, SOEHistory, OustaloupHistory))
         _check_type("spray_shape", self.spray_shape, (SprayShape,))
         _check_type("clip_negative", self.clip_negative, (bool,))

@@ -9,7 +9,7 @@ import numpy.typing as npt
 import scipy.sparse as sp
 
 from fodiff_core.errors import ParameterError, check_finite_array
-from fodiff_core.fractional import CaputoL1
+from fodiff_core.fractional import make_caputo
 from fodiff_core.pde.boundary import assemble_boundary
 from fodiff_core.pde.implicit import implicit_solve
 from fodiff_core.pde.laplacian import flux_matrix
@@ -96,7 +96,7 @@ class FieldSolver:
         self._phi = phi
         self._free_weights = self._weights[self._free]
 
-        self._derivative = CaputoL1(
+        self._derivative = make_caputo(  # L1, or Oustaloup's filter (field.history)
             model.alpha, model.dt, model.lam, shape=(self._free.size,), history=model.history
         )
         self._derivative.update(phi[self._free])

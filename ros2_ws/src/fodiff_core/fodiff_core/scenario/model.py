@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from fodiff_core.errors import ParameterError
+from fodiff_core.scenario.oustaloup import check_oustaloup
 from fodiff_core.scenario.params import (
     SECTION,
     ParamSpec,
@@ -84,8 +85,9 @@ class FieldSettings:
     history: str = setting(
         "soe",
         "str",
-        "memory of the L1 scheme: full history or sum of exponentials",
-        choices=("exact", "soe"),
+        "tempered derivative: L1 with full history or sum of exponentials, or Oustaloup's "
+        "filter (section 5.1)",
+        choices=("exact", "soe", "oustaloup"),
     )
     soe_tolerance: float = setting(
         1e-9,
@@ -93,6 +95,17 @@ class FieldSettings:
         "relative kernel error of the SOE history, 1",
         low=1e-14,
         high=0.1,
+    )
+    oustaloup_band: tuple[float, ...] = setting(
+        (1e-3, 1e3),
+        "float_list",
+        "band [w_low, w_high] of the field's Oustaloup filter (field.history: oustaloup), "
+        "rad/s, 0 < w_low < w_high",
+        low=0.0,
+        low_open=True,
+    )
+    oustaloup_order: int = setting(
+        11, "int", "zero/pole pairs of the field's Oustaloup filter", low=1, high=60
     )
     spray_shape: str = setting(
         "gaussian",
@@ -168,8 +181,20 @@ class ControlSettings:
     integral_method: str = setting(
         "trapezoid",
         "str",
-        "quadrature of the RL integrals of eqs. (20), (26)",
-        choices=("trapezoid", "grunwald"),
+        "RL integrals of eqs. (20), (26): product trapezoid, Grunwald-Letnikov or Oustaloup's "
+        "filter (section 5.1)",
+        choices=("trapezoid", "grunwald", "oustaloup"),
+    )
+    oustaloup_band: tuple[float, ...] = setting(
+        (1e-3, 5e2),
+        "float_list",
+        "band [w_low, w_high] of the controllers' Oustaloup filters (control.integral_method: "
+        "oustaloup), rad/s, 0 < w_low < w_high < pi/field.dt",
+        low=0.0,
+        low_open=True,
+    )
+    oustaloup_order: int = setting(
+        11, "int", "zero/pole pairs of the controllers' Oustaloup filters", low=1, high=60
     )
 
     def __post_init__(self) -> None:
@@ -471,6 +496,7 @@ class Scenario:
                 f"control.cvt_period = {self.control.cvt_period!r} is shorter than field.dt"
             )
         waypoint_rows(self.motion, self.robots.count)
+        check_oustaloup(self)
         counts = self.sensing.counts(self.field.nx, self.field.ny)
         if self.sensing.onboard != "off" and counts != (self.field.nx - 1, self.field.ny - 1):
             raise ParameterError(

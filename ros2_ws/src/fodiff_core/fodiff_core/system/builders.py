@@ -11,7 +11,7 @@ from types import MappingProxyType
 
 from fodiff_core.control import Dynamics, MotionGains, RobotParams, SprayGains
 from fodiff_core.errors import ParameterError
-from fodiff_core.fractional import ExactHistory, HistoryMode, SOEHistory
+from fodiff_core.fractional import ExactHistory, HistoryMode, OustaloupHistory, SOEHistory
 from fodiff_core.pde import (
     Boundary,
     CircularPath,
@@ -29,8 +29,26 @@ HISTORIES: Mapping[str, Callable[[FieldSettings], HistoryMode]] = MappingProxyTy
     {
         "exact": lambda settings: ExactHistory(),
         "soe": lambda settings: SOEHistory(tolerance=settings.soe_tolerance),
+        "oustaloup": lambda settings: OustaloupHistory(
+            band=(settings.oustaloup_band[0], settings.oustaloup_band[1]),
+            order=settings.oustaloup_order,
+        ),
     }
 )
+
+
+def integral_history(scenario: Scenario) -> HistoryMode:
+    """The history of the FOPI integrals: the field's, unless either uses Oustaloup's filter.
+
+    ``control.integral_method: oustaloup`` gives the filter of ``control.oustaloup_band``
+    and ``control.oustaloup_order``; beside a field on Oustaloup's filter the quadratures
+    keep a sum-of-exponentials history (``field.soe_tolerance``).
+    """
+    control, field = scenario.control, scenario.field
+    if control.integral_method == "oustaloup":
+        band = control.oustaloup_band
+        return OustaloupHistory(band=(band[0], band[1]), order=control.oustaloup_order)
+    return HISTORIES["soe" if field.history == "oustaloup" else field.history](field)
 
 
 def _strength(source: SourceSettings) -> ExponentialStrength:
@@ -119,11 +137,12 @@ def robot_params(scenario: Scenario) -> RobotParams:
     The FOPI integrals take the field's history mode (``field.history``,
     ``field.soe_tolerance``): with SOE a controller step costs the same at any time, and at
     the default tolerance the paper's runs agree with the exact history to about 1e-12.
+    Oustaloup's filters: see ``integral_history``.
     """
     motion = scenario.motion
     spray = scenario.spray
     method = scenario.control.integral_method
-    history = HISTORIES[scenario.field.history](scenario.field)
+    history = integral_history(scenario)
     return RobotParams(
         motion=MotionGains(
             hp=motion.hp,
