@@ -96,7 +96,7 @@ def check_band(name: str, band: Any, high: float = math.inf) -> tuple[float, flo
         )
     w_low = check_real(f"{name}[0]", band[0], low=0.0, low_open=True)
     w_high = check_real(
-        f"{name}[1]", band[1], low=w_low, high=high, low_open=True, high_open=math.isfinite(high)
+        f"{name}[1]", band[1], low=w_low, high=high, low_open=True, high_open=True
     )
     return w_low, w_high
 

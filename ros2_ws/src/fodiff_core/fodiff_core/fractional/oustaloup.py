@@ -142,5 +142,5 @@ class OustaloupFilter:
         output, self._state = _signal().sosfilt(
             self._sos, value[np.newaxis], axis=0, zi=self._state
         )
-        self._value = output[0]
+        self._value = np.asarray(output[0])  # a 0-d array for scalar samples
         return self._value.copy()
