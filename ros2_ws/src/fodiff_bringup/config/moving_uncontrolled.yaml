@@ -54,8 +54,8 @@
       cvt_period: 0.2  # period of the centroid (Lloyd) refresh, s
       unit: "nodal"  # controller input: nodal amount h^2 phi or density phi
       integral_method: "trapezoid"  # RL integrals of eqs. (20), (26): product trapezoid, Grunwald-Letnikov or Oustaloup's filter (section 5.1)
-      oustaloup_band: [0.001, 500.0]  # band [w_low, w_high] of the controllers' Oustaloup filters (control.integral_method: oustaloup), rad/s, 0 < w_low < w_high < pi/field.dt
-      oustaloup_order: 11  # zero/pole pairs of the controllers' Oustaloup filters
+      oustaloup_band: [0.001, 500.0]  # band [w_low, w_high] of the controllers' Oustaloup filter (control.integral_method: oustaloup), rad/s, 0 < w_low < w_high < pi/field.dt
+      oustaloup_order: 11  # zero/pole pairs of the controllers' Oustaloup filter
     motion:
       order: "second"  # robot dynamics: second order l'' = u (eq. 17) or first order l' = u
       hv: 1.0  # viscous coefficient h_v (eq. 18), 1/s

@@ -6,12 +6,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
 
 from fodiff_core.errors import FodiffError, check_real
 
 from .oustaloup import OustaloupHistory, oustaloup_zpk
-from .samples import as_sample, check_shape
+from .samples import check_shape
+from .streaming import ImplicitDerivative
 
 FloatArray = NDArray[np.float64]
 _SERIES_BELOW = 1.0  # phi_2(x) by its series below this x (the closed form cancels there)
@@ -53,7 +54,7 @@ def _phi2(x: FloatArray) -> FloatArray:
     return result
 
 
-class OustaloupCaputo:
+class OustaloupCaputo(ImplicitDerivative):
     """Tempered Caputo ``D^{α,λ} f = e^{-λt} D^α (e^{λt} f)`` of eq. (10) by Oustaloup's filter.
 
     Realisation: with ``g = e^{λt} f - f_0`` (``g(0) = 0``, where Caputo is ``s^α`` in
@@ -119,16 +120,6 @@ class OustaloupCaputo:
         self._value = np.zeros(self._shape)
         self._step = -1
 
-    @property
-    def step(self) -> int:
-        """Index k of the last committed sample f_k (-1 before the first update)."""
-        return self._step
-
-    @property
-    def value(self) -> FloatArray:
-        """The last value returned by ``update`` (zeros before; ``commit`` forms none)."""
-        return self._value.copy()
-
     def _initial_part(self, step: int) -> FloatArray:
         """``f_0 e^{-λ t_step}``, the part of ``f_step`` that is not ``u_step``."""
         assert self._first is not None
@@ -150,21 +141,6 @@ class OustaloupCaputo:
         result: FloatArray = self.c0 * self._initial_part(self._step + 1) - history
         return result
 
-    def update(self, sample: ArrayLike) -> FloatArray:
-        """Commit ``f_{n+1}`` (the first call: ``f_0``) and return ``D f(t_{n+1})``.
-
-        Raises:
-            ParameterError: the sample has the wrong shape or a non-finite entry.
-        """
-        value = as_sample("OustaloupCaputo.update(sample)", sample, self._shape)
-        if self._first is None:
-            self._value = np.zeros(self._shape)
-        else:
-            # eq. (10): D^{α,λ} by the Oustaloup filter of s^α on e^{λt} f - f_0
-            self._value = np.asarray(self.c0 * value - self.memory())
-        self.commit(value)
-        return self._value.copy()
-
     def commit(self, value: FloatArray) -> None:
         """Commit ``f_{n+1}`` without forming ``D f(t_{n+1})``, for a checked sample.
 
@@ -175,6 +151,7 @@ class OustaloupCaputo:
         if self._first is None:
             self._first = value.copy()  # u_0 = 0: the states stay at rest
             return
+        # eq. (10): D^{α,λ} by the Oustaloup filter of s^α on e^{λt} f - f_0, mode by mode
         entering = (value - self._initial_part(self._step)).ravel()
         self._states *= self._decay
         self._states[:, : self._size] += self._inflow * entering

@@ -12,6 +12,7 @@ from fodiff_core.errors import ParameterError
 
 from .oustaloup import OustaloupFilter, OustaloupHistory
 from .samples import as_sample, check_shape
+from .streaming import StreamingOperator
 
 if TYPE_CHECKING:
     from .integral import IntegralSpec
@@ -19,7 +20,7 @@ if TYPE_CHECKING:
 FloatArray = NDArray[np.float64]
 
 
-class OustaloupIntegral:
+class OustaloupIntegral(StreamingOperator):
     """Streaming ``I^β f`` by ``OustaloupFilter(-β, band, order, dt)``: ``update(f(t_n))``.
 
     The filter (Tustin, from rest) takes every sample from ``f(t_0)`` on, so unlike
@@ -48,16 +49,6 @@ class OustaloupIntegral:
         )
         self._value = np.zeros(self._shape)
         self._step = -1
-
-    @property
-    def step(self) -> int:
-        """Index n of the last sample f(t_n) (-1 before the first update)."""
-        return self._step
-
-    @property
-    def value(self) -> FloatArray:
-        """The last value returned by ``update`` (zeros before)."""
-        return self._value.copy()
 
     def update(self, sample: ArrayLike) -> FloatArray:
         """Push ``f(t_n)`` and return the filter's ``I^β f(t_n)``.

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from fodiff_core.errors import ParameterError
-from fodiff_core.scenario.oustaloup import check_oustaloup
+from fodiff_core.scenario.oustaloup import check_oustaloup, oustaloup_band, oustaloup_order
 from fodiff_core.scenario.params import (
     SECTION,
     ParamSpec,
@@ -96,17 +96,8 @@ class FieldSettings:
         low=1e-14,
         high=0.1,
     )
-    oustaloup_band: tuple[float, ...] = setting(
-        (1e-3, 1e3),
-        "float_list",
-        "band [w_low, w_high] of the field's Oustaloup filter (field.history: oustaloup), "
-        "rad/s, 0 < w_low < w_high",
-        low=0.0,
-        low_open=True,
-    )
-    oustaloup_order: int = setting(
-        11, "int", "zero/pole pairs of the field's Oustaloup filter", low=1, high=60
-    )
+    oustaloup_band: tuple[float, ...] = oustaloup_band((1e-3, 1e3), "field's", "field.history")
+    oustaloup_order: int = oustaloup_order("field's")
     spray_shape: str = setting(
         "gaussian",
         "str",
@@ -185,17 +176,10 @@ class ControlSettings:
         "filter (section 5.1)",
         choices=("trapezoid", "grunwald", "oustaloup"),
     )
-    oustaloup_band: tuple[float, ...] = setting(
-        (1e-3, 5e2),
-        "float_list",
-        "band [w_low, w_high] of the controllers' Oustaloup filters (control.integral_method: "
-        "oustaloup), rad/s, 0 < w_low < w_high < pi/field.dt",
-        low=0.0,
-        low_open=True,
+    oustaloup_band: tuple[float, ...] = oustaloup_band(
+        (1e-3, 5e2), "controllers'", "control.integral_method", " < pi/field.dt"
     )
-    oustaloup_order: int = setting(
-        11, "int", "zero/pole pairs of the controllers' Oustaloup filters", low=1, high=60
-    )
+    oustaloup_order: int = oustaloup_order("controllers'")
 
     def __post_init__(self) -> None:
         validate_section(self, "control")

@@ -1,15 +1,33 @@
-"""The checks of the Oustaloup keys (``field.oustaloup_*``, ``control.oustaloup_*``) that
-need more than one key: the bands' order, Nyquist, and fractional integral orders."""
+"""The Oustaloup keys (``field.oustaloup_*``, ``control.oustaloup_*``): their settings, and
+the checks that need more than one key (the bands' order, Nyquist, fractional orders)."""
 
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from fodiff_core.errors import ParameterError, check_band
+from fodiff_core.scenario.params import setting
 
 if TYPE_CHECKING:
     from fodiff_core.scenario.model import Scenario
+
+
+def oustaloup_band(default: tuple[float, float], whose: str, switch: str, limit: str = "") -> Any:
+    """The setting of an Oustaloup filter's band, used when ``switch`` is ``oustaloup``."""
+    return setting(
+        default,
+        "float_list",
+        f"band [w_low, w_high] of the {whose} Oustaloup filter ({switch}: oustaloup), rad/s, "
+        f"0 < w_low < w_high{limit}",
+        low=0.0,
+        low_open=True,
+    )
+
+
+def oustaloup_order(whose: str) -> Any:
+    """The setting of an Oustaloup filter's number of zero/pole pairs."""
+    return setting(11, "int", f"zero/pole pairs of the {whose} Oustaloup filter", low=1, high=60)
 
 
 def check_oustaloup(scenario: Scenario) -> None:
