@@ -22,6 +22,7 @@ import numpy.typing as npt
 from fodiff_core.errors import ParameterError
 from fodiff_core.pde.grid import Grid
 from fodiff_core.pde.initial import initial_field, is_file
+from fodiff_core.scenario.oustaloup import check_oustaloup, oustaloup_band, oustaloup_order
 from fodiff_core.scenario.params import (
     SECTION,
     ParamSpec,
@@ -91,8 +92,9 @@ class FieldSettings:
     history: str = setting(
         "soe",
         "str",
-        "memory of the L1 scheme: full history or sum of exponentials",
-        choices=("exact", "soe"),
+        "tempered derivative: L1 with full history or sum of exponentials, or Oustaloup's "
+        "filter (section 5.1)",
+        choices=("exact", "soe", "oustaloup"),
     )
     soe_tolerance: float = setting(
         1e-9,
@@ -101,6 +103,8 @@ class FieldSettings:
         low=1e-14,
         high=0.1,
     )
+    oustaloup_band: tuple[float, ...] = oustaloup_band((1e-3, 1e3), "field's", "field.history")
+    oustaloup_order: int = oustaloup_order("field's")
     spray_shape: str = setting(
         "gaussian",
         "str",
@@ -221,9 +225,14 @@ class ControlSettings:
     integral_method: str = setting(
         "trapezoid",
         "str",
-        "quadrature of the RL integrals of eqs. (20), (26)",
-        choices=("trapezoid", "grunwald"),
+        "RL integrals of eqs. (20), (26): product trapezoid, Grunwald-Letnikov or Oustaloup's "
+        "filter (section 5.1)",
+        choices=("trapezoid", "grunwald", "oustaloup"),
     )
+    oustaloup_band: tuple[float, ...] = oustaloup_band(
+        (1e-3, 5e2), "controllers'", "control.integral_method", " < pi/field.dt"
+    )
+    oustaloup_order: int = oustaloup_order("controllers'")
 
     def __post_init__(self) -> None:
         validate_section(self, "control")
@@ -525,6 +534,7 @@ class Scenario:
                 f"control.cvt_period = {self.control.cvt_period!r} is shorter than field.dt"
             )
         waypoint_rows(self.motion, self.robots.count)
+        check_oustaloup(self)
         self.sensing.counts(self.field.nx, self.field.ny)
 
     @property
