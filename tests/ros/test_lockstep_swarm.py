@@ -1,4 +1,8 @@
-"""Swarms on the graph: 16 and 64 robots give the headless driver's numbers bit for bit."""
+"""Swarms on the graph: 16 and 64 robots give the headless driver's numbers bit for bit.
+
+In one process the actuator nodes share one batch (a row each); between processes each
+node steps its own robot.
+"""
 
 from __future__ import annotations
 
@@ -12,6 +16,8 @@ from fodiff_bringup.launch import run_in_process, run_processes
 from fodiff_core import driver
 from fodiff_core.driver import RunResult
 from fodiff_core.scenario import Scenario, preset, swarm
+from fodiff_core.system import BatchRow
+from fodiff_ros.lockstep_node import LockstepNode
 from fodiff_testing.runs import SHORT_DURATION, assert_identical
 
 pytestmark = pytest.mark.ros
@@ -39,8 +45,14 @@ def reference(count: int, duration: float = SHORT_DURATION) -> RunResult:
 
 @pytest.mark.parametrize("count", [16, 64])
 def test_swarm_in_one_process_equals_headless_driver(count: int) -> None:
-    outcome = run_in_process(swarm_scenario(count), wall_timeout=300.0)
+    graph: list[LockstepNode] = []
+    outcome = run_in_process(swarm_scenario(count), wall_timeout=300.0, on_built=graph.extend)
     assert outcome.complete, outcome.failures
+    # every actuator node stepped its row of one shared batch
+    cores = [getattr(node, "core", None) for node in graph]
+    rows = [core for core in cores if isinstance(core, BatchRow)]
+    assert sorted(row.robot_id for row in rows) == list(range(count))
+    assert len({id(row.shared) for row in rows}) == 1
     assert outcome.failures == []
     assert_identical(outcome.result, reference(count))
     # guard: every robot moved and sprayed after t_on, so the identity is not of zeros

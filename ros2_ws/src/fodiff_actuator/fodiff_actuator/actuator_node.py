@@ -3,7 +3,9 @@
 It announces ActuatorState(0) (its initial position), then for each CoverageState(k): computes
 the control at t_k from its cell, publishes SprayCommand(k), integrates its dynamics to
 t_{k+1} and publishes ActuatorState(k+1). The numerics are fodiff_core's ActuatorStep; this
-node only translates.
+node only translates. The actuator nodes of one process may share one ``SharedBatch``, which
+steps every robot at once on the first node's CoverageState(k); each node still publishes
+its own robot's messages.
 """
 
 from __future__ import annotations
@@ -16,7 +18,13 @@ from typing import Any
 
 from fodiff_core.errors import ParameterError
 from fodiff_core.scenario import ParamSpec, Scenario
-from fodiff_core.system import ActuatorSnapshot, CoverageSnapshot, RejoinedActuator
+from fodiff_core.system import (
+    ActuatorCore,
+    ActuatorSnapshot,
+    CoverageSnapshot,
+    RejoinedActuator,
+    SharedBatch,
+)
 from fodiff_msgs.msg import ActuatorState, CoverageState, SprayCommand
 from fodiff_ros.convert import (
     actuator_state_msg,
@@ -115,9 +123,14 @@ def _placed(scenario: Scenario, robot_id: int, position: tuple[float, ...]) -> S
 
 
 class ActuatorNode(LockstepNode):
-    """One robot: consumes coverage/state, publishes its state and spray command."""
+    """One robot: consumes coverage/state, publishes its state and spray command.
 
-    def __init__(self, **kwargs: Any) -> None:
+    With ``shared`` (the actuators of one process on its local bus, which all get the same
+    CoverageSnapshot) the robot is its row of that batch, if the batch's scenario is this
+    node's; else, and once it rejoins a run, it steps its own ``RejoinedActuator``.
+    """
+
+    def __init__(self, *, shared: SharedBatch | None = None, **kwargs: Any) -> None:
         # The node name carries the robot id; read it before the node exists.
         robot_id = _robot_id_override(kwargs)
         name = actuator_node(robot_id) if robot_id is not None else ACTUATOR_NODE
@@ -132,7 +145,11 @@ class ActuatorNode(LockstepNode):
         self.startup_timeout = float(options[STARTUP_TIMEOUT_SPEC.name])
         self.duplicate_check = float(options[DUPLICATE_CHECK_SPEC.name])
         reject_unknown(self)
-        self.core = RejoinedActuator(self.scenario, self.robot_id, 0)
+        self.core: ActuatorCore = (
+            shared.row(self.robot_id)
+            if shared is not None and shared.scenario == self.scenario
+            else RejoinedActuator(self.scenario, self.robot_id, 0)
+        )
         self.latest_coverage = -1  # the last step of CoverageState heard (a run under way)
         self._coverage_matched_at: float | None = None  # when the coordinator was matched
         self.dt_ns = step_nanoseconds(self.scenario.field.dt)
@@ -208,11 +225,11 @@ class ActuatorNode(LockstepNode):
             return
         self.start_stepping()
         try:
-            cell = coverage.cell(self.robot_id)
+            coverage.cell(self.robot_id)
         except KeyError:
             self._end(EXIT_FAILED, f"the coordinator declared robot {self.robot_id} lost")
             return
-        command = self.core.control(step, cell.centroid, cell.mass, cell.mean)
+        command = self.core.control_from(coverage)
         self.send(spray_publisher, command, partial(spray_command_msg, command, self.dt_ns))
         self.progressed()
         if step >= self.last_step:

@@ -15,6 +15,7 @@ from fodiff_actuator.actuator_node import ActuatorNode
 from fodiff_coordinator import coordinator_node
 from fodiff_coordinator.coordinator_node import CoordinatorNode
 from fodiff_core.scenario import ParamSpec, Scenario
+from fodiff_core.system import SharedBatch
 from fodiff_field import field_node
 from fodiff_field.field_node import FieldNode
 from fodiff_ros.local_bus import LocalBus
@@ -47,9 +48,11 @@ def build_nodes(
         node_options: Extra node parameters given to every node (e.g. ``lockstep.timeout``);
             only the ones a node declares are used by it.
         robots: The robot ids to create actuators for (default: all of them).
-        bus: The local bus the nodes exchange snapshots on (None: over DDS only).
+        bus: The local bus the nodes exchange snapshots on (None: over DDS only); the
+            actuators then share one ``SharedBatch``.
     """
     shared = overrides(scenario.to_parameters())
+    batch = None if bus is None else SharedBatch(scenario)
     extra = dict(node_options or {})
     field = FieldNode(
         bus=bus,
@@ -63,6 +66,7 @@ def build_nodes(
     )
     actuators = [
         ActuatorNode(
+            shared=batch,
             bus=bus,
             context=context,
             parameter_overrides=shared

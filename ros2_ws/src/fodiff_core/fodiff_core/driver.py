@@ -253,9 +253,7 @@ def run(
         )
         commands = actuators.control(k, coverage, in_batch)  # 3. SprayCommand(k)
         if rejoined_actuators:  # in robot id order, as the field sums the sprays
-            for robot_id, actuator in rejoined_actuators.items():
-                cell = coverage.cell(robot_id)
-                commands.append(actuator.control(k, cell.centroid, cell.mass, cell.mean))
+            commands += [each.control_from(coverage) for each in rejoined_actuators.values()]
             commands.sort(key=lambda command: command.robot_id)
         recorder.record(snapshot, coverage, commands)
         if k == n_steps:

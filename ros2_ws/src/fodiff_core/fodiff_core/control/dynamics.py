@@ -132,6 +132,18 @@ class Dynamics:
         return ORDERS[self.order]
 
 
+def _inside(points: np.ndarray) -> bool:
+    """Whether every coordinate lies in [0, 1] (False for NaN).
+
+    Cheaper than numpy's clip and masks: two reductions, or for one robot two Python floats
+    (numpy's reductions over two entries cost more than the step's arithmetic).
+    """
+    if points.size == 2:
+        x, y = points.ravel().tolist()
+        return bool(0.0 <= x <= 1.0 and 0.0 <= y <= 1.0)
+    return bool(points.min() >= 0.0 and points.max() <= 1.0)
+
+
 def integrate(
     dynamics: Dynamics, position: np.ndarray, velocity: np.ndarray, u: np.ndarray, dt: float
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -143,9 +155,7 @@ def integrate(
     wanted = dynamics.law.requested_velocity(u, velocity, dt, dynamics.h_acc)
     new_velocity = np.array(saturate(wanted, dynamics.h_vel), dtype=np.float64)
     moved = position + dt * new_velocity
-    if moved.min() >= 0.0 and moved.max() <= 1.0:
-        # No wall touched, the usual case: two reductions instead of numpy's clip and masks
-        # (NaN takes the clip path).
+    if _inside(moved):  # no wall touched, the usual case
         return moved, new_velocity
     new_position = np.clip(moved, 0.0, 1.0)
     outward = ((moved < 0.0) & (new_velocity < 0.0)) | ((moved > 1.0) & (new_velocity > 0.0))

@@ -86,6 +86,12 @@ def _rows(name: str, value: ArrayLike, shape: tuple[int, ...]) -> np.ndarray:
     return array
 
 
+def laws(params: RobotParams, dt: float, robots: int) -> tuple[MotionLaw, SprayLaw]:
+    """The motion and spray laws of ``robots`` robots of ``params`` (the one place a batch
+    builds its laws)."""
+    return MotionLaw(params.motion, dt, robots), SprayLaw(params.spray, dt, robots)
+
+
 class RobotBatch:
     """The states of ``robots`` robots of the same parameters and their controllers."""
 
@@ -121,8 +127,11 @@ class RobotBatch:
                 f"allowed range [0.0, h_vel = {params.dynamics.h_vel!r}]"
             )
         self.robots = robots
-        self._motion = MotionLaw(params.motion, self.dt, robots)
-        self._spray = SprayLaw(params.spray, self.dt, robots)
+        self._motion, self._spray = laws(params, self.dt, robots)
+        # Looked up once: command() runs every step.
+        self._order = params.dynamics.law
+        self._hv = params.motion.hv
+        self._on_from = params.t_on - _TIME_TOLERANCE * self.dt
         self._step = 0
         self._controlled = False  # control() done at this step, advance() due
 
@@ -178,7 +187,7 @@ class RobotBatch:
 
     def is_on(self, t: float) -> bool:
         """Whether control acts at time ``t`` (``t >= t_on`` up to step-time rounding)."""
-        return t >= self.params.t_on - _TIME_TOLERANCE * self.dt
+        return t >= self._on_from
 
     def control(
         self, t_k: float, centroids: ArrayLike, masses: ArrayLike, means: ArrayLike
@@ -215,12 +224,11 @@ class RobotBatch:
             raise StepOrderError(
                 f"t_k = {t_k!r} is not the robot's time {self.t!r} (step {self._step})"
             )
-        if not self.is_on(t_k):
+        if not t_k >= self._on_from:  # control off (is_on)
             command = BatchCommand(np.zeros((self.robots, 2)), np.zeros(self.robots))
         else:
             force = self._motion.force(self._position, centroids, masses)
-            law = self.params.dynamics.law
-            motion = law.viscous_input(force, self._velocity, self.params.motion.hv)  # eq. (18)
+            motion = self._order.viscous_input(force, self._velocity, self._hv)  # eq. (18)
             command = BatchCommand(motion, self._spray.rate(means))
         self._controlled = True
         return command
@@ -346,10 +354,14 @@ class Robot:
                 called at this step.
         """
         target = check_point("centroid", centroid)
-        masses = np.array([check_real("mass", mass)])
-        means = np.array([check_real("mean", mean)])
-        motion, rates = self._batch.command(t_k, target[np.newaxis], masses, means)
-        return Command(motion[0], float(rates[0]))
+        return self.command(t_k, target, check_real("mass", mass), check_real("mean", mean))
+
+    def command(self, t_k: float, centroid: ArrayLike, mass: float, mean: float) -> Command:
+        """``control`` for inputs its caller has checked (a finite 2-vector, finite floats)."""
+        centroids = np.array((centroid,), dtype=np.float64)
+        masses, means = np.array((mass,), dtype=np.float64), np.array((mean,), dtype=np.float64)
+        motion, rates = self._batch.command(t_k, centroids, masses, means)
+        return Command(motion[0], rates.item())
 
     def advance(self, u_l: ArrayLike) -> None:
         """Integrate the dynamics from ``t_k`` to ``t_{k+1}`` under the motion input ``u_l``.
@@ -358,4 +370,8 @@ class Robot:
             ParameterError: a non-finite input.
             StepOrderError: ``control`` was not called at this step.
         """
-        self._batch.move(check_point("u_l", u_l)[np.newaxis])
+        self.move(check_point("u_l", u_l))
+
+    def move(self, u_l: np.ndarray) -> None:
+        """``advance`` for an input its caller has checked (a finite float64 2-vector)."""
+        self._batch.move(u_l[np.newaxis])

@@ -1,8 +1,9 @@
 """The step objects the ROS nodes and the headless driver share (docs/architecture.md).
 
 ``FieldStep`` (field node), ``CoordinatorStep`` (coordinator node) and ``ActuatorStep`` (one
-per actuator node) exchange only the plain snapshots of ``snapshots``, which mirror the
-fodiff_msgs messages field for field.
+per actuator node; in one process the actuator nodes share a ``SharedBatch``, a row each)
+exchange only the plain snapshots of ``snapshots``, which mirror the fodiff_msgs messages
+field for field.
 """
 
 from fodiff_core.system.actuator_step import ActuatorBatch, ActuatorStep
@@ -18,6 +19,7 @@ from fodiff_core.system.builders import (
 from fodiff_core.system.coordinator_step import CoordinatorStep, Partition
 from fodiff_core.system.field_step import FieldStep
 from fodiff_core.system.rejoin import RejoinedActuator, rejoin_step
+from fodiff_core.system.shared_batch import ActuatorCore, BatchRow, SharedBatch
 from fodiff_core.system.snapshots import (
     ActuatorSnapshot,
     CellPolygons,
@@ -31,8 +33,10 @@ __all__ = [
     "HISTORIES",
     "SOURCES",
     "ActuatorBatch",
+    "ActuatorCore",
     "ActuatorSnapshot",
     "ActuatorStep",
+    "BatchRow",
     "CellPolygons",
     "CellReport",
     "CoordinatorStep",
@@ -41,6 +45,7 @@ __all__ = [
     "FieldStep",
     "Partition",
     "RejoinedActuator",
+    "SharedBatch",
     "SprayCommandData",
     "check_sources_in_square",
     "field_model",

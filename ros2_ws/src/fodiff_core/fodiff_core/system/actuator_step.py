@@ -43,6 +43,7 @@ class ActuatorStep:
         self._path = WaypointPath.of(scenario, robot_id) if self._enabled else None
         self._step = 0
         self._motion: np.ndarray | None = None
+        self._state = self._made_state()
 
     @property
     def step(self) -> int:
@@ -51,6 +52,10 @@ class ActuatorStep:
 
     def state(self) -> ActuatorSnapshot:
         """Position, velocity and neutraliser sprayed at ``t_k``."""
+        return self._state
+
+    def _made_state(self) -> ActuatorSnapshot:
+        """``state()`` of the robot as it is now (made once a step)."""
         position, velocity = self._robot.position_xy, self._robot.velocity_xy
         if self._path is not None:
             t = self._step * self.scenario.field.dt
@@ -60,7 +65,7 @@ class ActuatorStep:
             robot_id=self.robot_id,
             position=position,
             velocity=velocity,
-            sprayed=float(self._robot.sprayed),
+            sprayed=self._robot.sprayed,
         )
 
     def control(
@@ -68,11 +73,15 @@ class ActuatorStep:
     ) -> SprayCommandData:
         """Compute motion (eq. 20/23) and spray (eq. 26) at ``t_k`` from the robot's cell.
 
+        The inputs come from a CoverageSnapshot, checked where it was made or received, and
+        are not checked again.
+
         Args:
             step: k, from CoverageState(k).
-            centroid: The cell's held centroid (eq. 13).
-            mass: The cell's mass (eq. 12).
-            mean: Mean concentration over cell ∩ sensing disc, in the controllers' unit.
+            centroid: The cell's held centroid (eq. 13), a finite 2-vector.
+            mass: The cell's mass (eq. 12), finite.
+            mean: Mean concentration over cell ∩ sensing disc, in the controllers' unit,
+                finite.
 
         Returns:
             The spray over ``[t_k, t_{k+1}]``, at the position at ``t_k``.
@@ -87,14 +96,13 @@ class ActuatorStep:
             )
         if self._motion is not None:
             raise StepOrderError(f"robot {self.robot_id}: control called twice at step {step}")
-        position = self._robot.position_xy if self._path is None else self.state().position
         if self._enabled:
-            command = self._robot.control(self._robot.t, centroid, mass, mean)
-            self._motion, rate = command.motion, float(command.spray_rate)
+            self._motion, rate = self._robot.command(self._robot.t, centroid, mass, mean)
             if self._path is not None:  # the path moves the robot, not the motion law
                 self._motion = np.zeros(2)
         else:
             self._motion, rate = np.zeros(2), 0.0
+        position = self._state.position  # where it sprays: ActuatorState(k)'s position
         return SprayCommandData(step=step, robot_id=self.robot_id, position=position, rate=rate)
 
     def advance(self) -> ActuatorSnapshot:
@@ -108,10 +116,11 @@ class ActuatorStep:
                 f"robot {self.robot_id}: advance at step {self._step} before control"
             )
         if self._enabled:
-            self._robot.advance(self._motion)
+            self._robot.move(self._motion)
         self._motion = None
         self._step += 1
-        return self.state()
+        self._state = self._made_state()
+        return self._state
 
 
 class ActuatorBatch:

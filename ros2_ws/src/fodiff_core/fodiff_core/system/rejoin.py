@@ -15,7 +15,7 @@ import numpy.typing as npt
 from fodiff_core.errors import check_int
 from fodiff_core.scenario import Scenario
 from fodiff_core.system.actuator_step import ActuatorStep
-from fodiff_core.system.snapshots import ActuatorSnapshot, SprayCommandData
+from fodiff_core.system.snapshots import ActuatorSnapshot, CoverageSnapshot, SprayCommandData
 
 
 def rejoin_step(scenario: Scenario, step: int) -> int:
@@ -60,6 +60,15 @@ class RejoinedActuator:
         """``ActuatorStep.control`` at graph step ``step`` (SprayCommand(k))."""
         command = self._core.control(step - self.start, centroid, mass, mean)
         return command if self.start == 0 else dataclasses.replace(command, step=step)
+
+    def control_from(self, coverage: CoverageSnapshot) -> SprayCommandData:
+        """``control`` on the robot's cell in CoverageState(k).
+
+        Raises:
+            KeyError: the robot has no cell in ``coverage``.
+        """
+        cell = coverage.cell(self.robot_id)
+        return self.control(coverage.step, cell.centroid, cell.mass, cell.mean)
 
     def advance(self) -> ActuatorSnapshot:
         """``ActuatorStep.advance``: ActuatorState(k+1)."""
