@@ -5,8 +5,9 @@ regular grid (``fodiff_core.scenario.swarm``). For each robot count and layout i
 wall time per step and its parts, timed around the step objects both layouts run:
 
 * coverage: ``CoordinatorStep.partition`` and ``cover``;
-* actuators: every ``ActuatorStep.control`` and ``advance`` (one process), the
-  ``ActuatorBatch``'s (headless: all robots as arrays);
+* actuators: the ``ActuatorBatch``'s ``control`` and ``advance`` (all robots as arrays:
+  headless, and in one process the actuator nodes' ``SharedBatch``), with the nodes'
+  ``BatchRow`` calls around them (and any ``ActuatorStep``'s);
 * field: ``FieldStep.state``, ``advance`` and ``settle``;
 * rest: everything else (in one process: the nodes, messages, the bus and the executor).
 
@@ -15,14 +16,17 @@ several): its CDR size, the polygons, the coordinator's encoding, the decoding, 
 own-cell conversion and a full one (the monitor's, a bag reader's).
 
 Headless time is the whole ``driver.run``; in one process, from the monitor's receipt of
-FieldState(0) to that of FieldState(n) (start-up printed apart). Each run is timed with the
+FieldState(0) to that of FieldState(n) (start-up printed apart). The step is printed as wall
+time and as the process's CPU time over the same span (``time.process_time``, which the
+machine's other jobs stretch far less; the targets are judged on it). Each run is timed with the
 objects of the earlier runs frozen out of the garbage collector (``gc.freeze``). The layouts
 run side by side, interleaved ``--repeat`` times (the machine is shared: compare ratios).
 Targets (swarm issue): 64 robots at most 3x the step of 4 robots headless; one process
 within 1.5x of headless at 64.
 
 With ``--against TREE`` it also prints the headless step's CPU time (``time.process_time``,
-which the machine's other jobs stretch far less than wall time) for this tree and for the
+which the machine's other jobs stretch far less than wall time), and that of one robot's
+``ActuatorStep`` step (an actuator node's core between processes), for this tree and for the
 fodiff_core of another source tree (e.g. a checkout of main), in subprocesses run
 alternately ``--repeat`` times, best of each.
 
@@ -54,14 +58,21 @@ from fodiff_bringup.launch import run_in_process
 from fodiff_core import driver
 from fodiff_core.coverage import cell_polygons
 from fodiff_core.scenario import Scenario, preset, swarm
-from fodiff_core.system import ActuatorBatch, ActuatorStep, CoordinatorStep, FieldStep
+from fodiff_core.system import (
+    ActuatorBatch,
+    ActuatorStep,
+    BatchRow,
+    CoordinatorStep,
+    FieldSnapshot,
+    FieldStep,
+)
 from fodiff_msgs.msg import CoverageState
 from fodiff_ros import convert, wire
 
 COUNTS = swarm_cpu.COUNTS
 PARTS: dict[str, tuple[tuple[type, ...], tuple[str, ...]]] = {
     "coverage": ((CoordinatorStep,), ("partition", "cover")),
-    "actuators": ((ActuatorStep, ActuatorBatch), ("control", "advance")),
+    "actuators": ((ActuatorStep, ActuatorBatch, BatchRow), ("control", "control_from", "advance")),
     "field": ((FieldStep,), ("state", "advance", "settle")),
 }
 SWARM_TARGET = 3.0  # 64 robots / 4 robots, headless
@@ -97,11 +108,13 @@ class PartClock:
             for classes, names in PARTS.values()
             for cls in classes
             for name in names
+            if hasattr(cls, name)
         ]
         for part, (classes, names) in PARTS.items():
             for cls in classes:
                 for name in names:
-                    setattr(cls, name, self.wrap(part, getattr(cls, name)))
+                    if hasattr(cls, name):
+                        setattr(cls, name, self.wrap(part, getattr(cls, name)))
         try:
             yield
         finally:
@@ -111,11 +124,27 @@ class PartClock:
 
 @dataclasses.dataclass(frozen=True)
 class Timing:
-    """One run of one layout: stepping wall seconds, their parts, and the whole call."""
+    """One run of one layout: stepping wall and CPU seconds, the parts, and the whole call."""
 
     stepping: float
+    cpu: float
     parts: dict[str, float]
     total: float
+
+
+class CpuStepClock(StepClock):
+    """``StepClock`` that also notes the process's CPU time at FieldState(0) and (n)."""
+
+    def __init__(self, n_steps: int) -> None:
+        super().__init__(n_steps)
+        self.cpu_first = self.cpu_last = 0.0
+
+    def __call__(self, snapshot: FieldSnapshot) -> None:
+        if snapshot.step == 0 and self.first is None:
+            self.cpu_first = time.process_time()
+        elif snapshot.step == self.n_steps and self.last is None:
+            self.cpu_last = time.process_time()
+        super().__call__(snapshot)
 
 
 @contextlib.contextmanager
@@ -138,14 +167,14 @@ def earlier_objects_frozen() -> Iterator[None]:
 def headless(scenario: Scenario) -> Timing:
     clock = PartClock()
     with earlier_objects_frozen(), clock.installed():
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         driver.run(scenario)
-        seconds = time.perf_counter() - start
-    return Timing(seconds, clock.spent, seconds)
+        seconds, cpu = time.perf_counter() - start, time.process_time() - cpu
+    return Timing(seconds, cpu, clock.spent, seconds)
 
 
 def one_process(scenario: Scenario) -> Timing:
-    steps, clock = StepClock(scenario.n_steps), PartClock()
+    steps, clock = CpuStepClock(scenario.n_steps), PartClock()
     with earlier_objects_frozen(), clock.installed():
         start = time.perf_counter()
         outcome = run_in_process(scenario, progress=steps, wall_timeout=600.0, metrics_only=True)
@@ -153,7 +182,7 @@ def one_process(scenario: Scenario) -> Timing:
     if not outcome.complete or outcome.failures:
         raise RuntimeError(f"one process failed: {outcome.failures}")
     # the parts over the whole run: start-up computes nothing but ActuatorState(0)
-    return Timing(steps.stepping(), clock.spent, total)
+    return Timing(steps.stepping(), steps.cpu_last - steps.cpu_first, clock.spent, total)
 
 
 def best_us(call: Callable[[], object], number: int = 20) -> float:
@@ -192,31 +221,36 @@ LAYOUTS: dict[str, Callable[[Scenario], Timing]] = {
 }
 
 
-def _headless_cpu_in(tree: Path | None, duration: float) -> dict[int, float]:
-    """``headless_cpu_ms`` in a subprocess, on the fodiff_core of ``tree`` (None: this one)."""
+def _headless_cpu_in(tree: Path | None, duration: float) -> dict[str, float]:
+    """``swarm_cpu.py`` in a subprocess, on the fodiff_core of ``tree`` (None: this one)."""
     env = dict(os.environ)
     if tree is not None:
         core = str(tree / "ros2_ws" / "src" / "fodiff_core")
         env["PYTHONPATH"] = os.pathsep.join([core, os.environ.get("PYTHONPATH", "")])
     command = [sys.executable, str(Path(__file__).with_name("swarm_cpu.py")), str(duration)]
     output = subprocess.run(command, check=True, env=env, capture_output=True, text=True).stdout
-    return {int(count): cost for count, cost in json.loads(output).items()}
+    costs: dict[str, float] = json.loads(output)
+    return costs
 
 
 def compare_headless_cpu(tree: Path, repeat: int, duration: float) -> None:
-    """Print the headless CPU time per step of ``tree`` (before) and this tree (after)."""
-    runs: dict[str, list[dict[int, float]]] = {"before": [], "after": []}
+    """Print the headless CPU time per step of ``tree`` (before) and this tree (after), and
+    the CPU time of one robot's ``ActuatorStep`` step."""
+    runs: dict[str, list[dict[str, float]]] = {"before": [], "after": []}
     for _ in range(repeat):
         runs["before"].append(_headless_cpu_in(tree, duration))
         runs["after"].append(_headless_cpu_in(None, duration))
-    best = {name: {c: min(r[c] for r in rows) for c in COUNTS} for name, rows in runs.items()}
+    keys = [*map(str, COUNTS), swarm_cpu.ACTUATOR]
+    best = {name: {key: min(r[key] for r in rows) for key in keys} for name, rows in runs.items()}
     print(f"headless CPU ms per step, best of {repeat}; before = {tree}")
     print(f"{'robots':>6}  {'before':>8}  {'after':>8}  {'before/after':>12}")
-    for count in COUNTS:
-        before, after = best["before"][count], best["after"][count]
-        print(f"{count:>6}  {before:8.3f}  {after:8.3f}  {before / after:12.2f}")
+    for key in keys:
+        before, after = best["before"][key], best["after"][key]
+        label = "1 ActuatorStep, us" if key == swarm_cpu.ACTUATOR else f"{key:>6}"
+        print(f"{label}  {before:8.3f}  {after:8.3f}  {before / after:12.2f}")
     for name, costs in best.items():
-        print(f"64 / 4 robots, {name}: {costs[64] / costs[4]:.2f} (target <= {SWARM_TARGET:g})")
+        ratio = costs["64"] / costs["4"]
+        print(f"64 / 4 robots, {name}: {ratio:.2f} (target <= {SWARM_TARGET:g})")
 
 
 def main() -> None:
@@ -246,30 +280,35 @@ def main() -> None:
         f"median of {arguments.repeat}; ms per step"
     )
     header = "".join(f"{part:>10}" for part in (*PARTS, "rest"))
-    print(f"{'robots':>6}  {'layout':>11}  {'step':>7}{header}  {'total s':>8}")
-    step: dict[tuple[int, str], float] = {}
+    print(f"{'robots':>6}  {'layout':>11}  {'cpu':>7}  {'step':>7}{header}  {'total s':>8}")
+    step: dict[tuple[int, str], float] = {}  # CPU ms
+    wall: dict[tuple[int, str], float] = {}
     for (count, name), timings in runs.items():
         per_step = statistics.median(t.stepping for t in timings) / n_steps * 1e3
+        cpu = statistics.median(t.cpu for t in timings) / n_steps * 1e3
         parts = {p: statistics.median(t.parts[p] for t in timings) / n_steps * 1e3 for p in PARTS}
         rest = per_step - sum(parts.values())
         total = statistics.median(t.total for t in timings)
-        step[count, name] = per_step
+        step[count, name], wall[count, name] = cpu, per_step
         cells = "".join(f"{value:10.3f}" for value in (*parts.values(), rest))
-        print(f"{count:>6}  {name:>11}  {per_step:7.3f}{cells}  {total:8.2f}")
+        print(f"{count:>6}  {name:>11}  {cpu:7.3f}  {per_step:7.3f}{cells}  {total:8.2f}")
     print("CoverageState at t = 0.2 s: bytes, then us per call (warm, best of 5)")
     costs = {count: coverage_state_costs(scenario) for count, scenario in scenarios.items()}
     columns = list(costs[COUNTS[0]])
     print(f"{'robots':>6}" + "".join(f"  {column:>9}" for column in columns))
     for count, row in costs.items():
         print(f"{count:>6}" + "".join(f"  {row[column]:9.0f}" for column in columns))
-    swarm_ratio = step[64, "headless"] / step[4, "headless"]
-    graph_ratio = step[64, "one process"] / step[64, "headless"]
-    for label, ratio, target in (
-        ("64 / 4 robots, headless", swarm_ratio, SWARM_TARGET),
-        ("one process / headless, 64 robots", graph_ratio, GRAPH_TARGET),
-    ):
+    targets = (
+        ("64 / 4 robots, headless", (64, "headless"), (4, "headless"), SWARM_TARGET),
+        ("one process / headless, 64 robots", (64, "one process"), (64, "headless"), GRAPH_TARGET),
+    )
+    for label, a, b, target in targets:
+        ratio = step[a] / step[b]
         verdict = "met" if ratio <= target else "NOT met"
-        print(f"target {label} <= {target:g}: {verdict} ({ratio:.2f})")
+        print(
+            f"target {label} <= {target:g}: {verdict} (CPU {ratio:.2f}; wall "
+            f"{wall[a] / wall[b]:.2f})"
+        )
     if arguments.against is not None:
         compare_headless_cpu(arguments.against, arguments.repeat, arguments.duration)
 
