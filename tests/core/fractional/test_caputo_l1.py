@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from fodiff_core.fractional import CaputoL1
+from fodiff_core.errors import ParameterError
+from fodiff_core.fractional import CaputoL1, ExactHistory, SOEHistory, implicit_derivative
 from scipy.special import gamma, gammainc
 
 HALVINGS = (100, 200, 400, 800)
@@ -111,3 +112,22 @@ def test_arrays_give_the_elementwise_scalar_results_exactly() -> None:
         out = field.update(sample)
         for operator, (i, j) in zip(scalars, picks, strict=True):
             assert operator.update(sample[i, j]) == out[i, j]
+
+
+@pytest.mark.parametrize("history", [ExactHistory(), SOEHistory()])
+def test_implicit_derivative_of_the_l1_history_modes_steps_as_caputo_l1(history):
+    derivative = implicit_derivative(history, 0.7, 0.01, 1.0, (3,))
+    reference = CaputoL1(0.7, 0.01, 1.0, shape=(3,), history=history)
+    assert derivative.c0 == reference.c0
+    samples = np.random.default_rng(5).random((20, 3))
+    reference.update(samples[0])
+    derivative.commit(samples[0].copy())
+    for sample in samples[1:]:
+        np.testing.assert_array_equal(derivative.memory(), reference.memory())
+        reference.update(sample)
+        derivative.commit(sample.copy())
+
+
+def test_implicit_derivative_refuses_an_unknown_history_mode():
+    with pytest.raises(ParameterError, match=r"history = 'fast' is not a history mode"):
+        implicit_derivative("fast", 0.7, 0.01, 1.0, (3,))

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 from fodiff_core.errors import ParameterError
-from fodiff_core.pde import CircularPath, FieldModel, FieldSolver, Grid, PointSource
+from fodiff_core.pde import CircularPath, FieldModel, FieldSolver, Grid, PointSource, Spray
 
 SMALL = Grid(nx=4, ny=3)
 
@@ -50,6 +50,37 @@ def test_bad_forcing_spray_and_source_objects_are_refused():
     with pytest.raises(ParameterError, match=r"sources\[1\] = .* is not one of PointSource"):
         FieldSolver(model, [PointSource(), (0.8, 0.2)])  # type: ignore[list-item]
     assert solver.step == 0  # refused steps do not advance
+
+
+@pytest.mark.parametrize(
+    ("position", "rate", "message"),
+    [
+        ((0.5, 1.5), -1.0, r"sprays\[1\]: position y = 1.5 is outside the allowed range"),
+        ((0.5, 0.5), 2.0, r"sprays\[1\]: rate = 2.0 is outside the allowed range"),
+        ((float("nan"), 0.5), -1.0, r"sprays\[1\]: position x = nan is not finite"),
+        ((0.5,), -1.0, r"sprays\[1\]: position = \(0.5,\) is not a pair"),
+    ],
+)
+def test_sprays_given_as_positions_and_rates_are_checked_as_spray_checks_them(
+    position, rate, message
+):
+    solver = FieldSolver(FieldModel(grid=SMALL))
+    with pytest.raises(ParameterError, match=message):
+        solver.advance_sprays([(0.2, 0.2), position], [-1.0, rate])
+    with pytest.raises(ParameterError, match=r"2 spray positions and 1 rates"):
+        solver.advance_sprays([(0.2, 0.2), (0.3, 0.3)], [-1.0])
+    assert solver.step == 0  # refused steps do not advance
+
+
+def test_sprays_as_positions_and_rates_step_as_spray_objects_do():
+    model = FieldModel(grid=SMALL)
+    by_objects, by_arrays = FieldSolver(model, [PointSource()]), FieldSolver(model, [PointSource()])
+    for step in range(4):
+        positions, rates = [(0.1 * step, 0.3), (0.9, 0.2 * step)], [-0.5 * step, -0.25]
+        by_objects.advance([Spray(p, r) for p, r in zip(positions, rates, strict=True)])
+        by_arrays.advance_sprays(positions, rates)
+        np.testing.assert_array_equal(by_arrays.phi, by_objects.phi)
+    assert by_arrays.metrics() == by_objects.metrics()
 
 
 def test_moving_source_leaving_the_square_is_refused_with_its_time_and_position():

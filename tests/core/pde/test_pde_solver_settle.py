@@ -49,4 +49,3 @@ def test_settling_refuses_a_source_that_leaves_the_square_by_the_next_step():
     with pytest.raises(ParameterError, match=r"sources\[0\] at t = 3.0 is at \(.*\), outside"):
         solver.settle()
     assert solver.step == 2
-

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from fodiff_core.errors import ParameterError
 from fodiff_core.pde import SPRAY_SHAPES, Grid, Spray, SprayShape, footprint, footprints
+from fodiff_core.pde.spray import spray_inflow
 
 GRID = Grid(nx=30, ny=30)
 
@@ -98,3 +99,16 @@ def test_the_gaussian_is_the_outer_product_of_the_normalised_axis_gaussians():
     np.testing.assert_array_equal(
         footprint(GRID, shape, (x, y)), np.outer(gy / gy.sum(), gx / gx.sum())
     )
+
+
+@pytest.mark.parametrize("kind", sorted(SPRAY_SHAPES))
+def test_spray_inflow_is_the_rate_weighted_sum_of_the_footprints(kind):
+    shape = SprayShape(kind=kind, radius=0.1)
+    rates = [-1.5, -0.25, -3.0, -0.5]
+    expected = np.zeros(GRID.shape)
+    for rate, position in zip(rates, POSITIONS, strict=True):
+        expected += rate * footprint(GRID, shape, position)
+    inflow = spray_inflow(GRID, shape, POSITIONS, rates)
+    assert inflow.shape == (math.prod(GRID.shape),)
+    np.testing.assert_allclose(inflow, expected.ravel(), rtol=1e-14, atol=1e-14)
+    assert math.fsum(inflow) == pytest.approx(sum(rates), rel=1e-14)

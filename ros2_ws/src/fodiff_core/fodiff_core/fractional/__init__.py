@@ -1,7 +1,7 @@
 """Streaming fractional operators: tempered Caputo (L1), Riemann-Liouville integrals,
 Oustaloup filters, with exact or sum-of-exponentials history."""
 
-from .caputo import CaputoL1
+from .caputo import CaputoL1, ImplicitDerivative, implicit_derivative
 from .history import ExactHistory, HistoryMode, SOEHistory
 from .integral import INTEGRAL_METHODS, IntegralSpec, RLIntegral, make_integral
 from .oustaloup import OustaloupFilter
@@ -13,11 +13,13 @@ __all__ = [
     "ExactHistory",
     "ExponentialSum",
     "HistoryMode",
+    "ImplicitDerivative",
     "IntegralSpec",
     "OustaloupFilter",
     "RLIntegral",
     "SOEHistory",
     "grunwald_soe",
+    "implicit_derivative",
     "make_integral",
     "power_law_soe",
 ]

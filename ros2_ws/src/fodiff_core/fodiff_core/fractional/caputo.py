@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+from functools import singledispatch
+from typing import Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -16,6 +18,25 @@ from .weights import L1Weights
 
 FloatArray = NDArray[np.float64]
 _EXACT = ExactHistory()
+
+
+class ImplicitDerivative(Protocol):
+    """What an implicit step needs of a realisation of the derivative ``D f``.
+
+    ``D f(t_{n+1}) = c0 * f_{n+1} - memory()``, with ``memory()`` depending only on the
+    committed ``f_0 .. f_n``: the step solves for ``f_{n+1}`` and commits it. The first
+    ``commit`` gives ``f_0``. ``FieldSolver`` calls nothing else.
+    """
+
+    @property
+    def c0(self) -> float:
+        """The weight of the newest sample."""
+
+    def memory(self) -> FloatArray:
+        """The history part of the next step (the samples committed so far)."""
+
+    def commit(self, value: FloatArray) -> None:
+        """Commit the next sample: float64, finite, of the shape built for, kept as is."""
 
 
 class CaputoL1:
@@ -112,3 +133,15 @@ class CaputoL1:
             self._convolution.push(value - self._decay * self._last)
         self._last = value
         self._step += 1
+
+
+@singledispatch
+def implicit_derivative(
+    history: object, alpha: float, dt: float, lam: float, shape: tuple[int, ...]
+) -> ImplicitDerivative:
+    """The realisation of ``D^{α,λ}`` for the history mode ``history`` (dispatch on its type).
+
+    Every mode of ``make_convolution`` (exact, SOE) gives the L1 scheme ``CaputoL1``; a
+    realisation of its own registers its mode type here.
+    """
+    return CaputoL1(alpha, dt, lam, shape=shape, history=history)  # type: ignore[arg-type]

@@ -131,7 +131,9 @@ class SOEConvolution:
             if rows.shape[0] > terms + 1:
                 rows[terms:-1] = rows[terms + 1 :]
             rows[-1, :size] = sample.ravel()
-        else:
+        elif size == rows.shape[1]:
+            leaving = sample.reshape(size)
+        else:  # a scalar sample, stored with a zero column
             leaving = self._incoming
             leaving[:size] = sample.ravel()
         self._states *= self._ratios

@@ -34,9 +34,10 @@ class FieldMetrics:
 def field_metrics(phi: FloatArray, weights: FloatArray, wasted: float) -> FieldMetrics:
     """Metrics of the node array ``phi`` with node weights ``weights``."""
     nodal = weights * phi
+    flat = nodal.ravel()
     return FieldMetrics(
         amount=float(nodal.sum()),
-        l2_norm_nodal=float(np.linalg.norm(nodal)),
+        l2_norm_nodal=math.sqrt(float(np.dot(flat, flat))),  # np.linalg.norm's arithmetic
         l2_norm=math.sqrt(float(np.vdot(nodal, phi))),
         peak=float(phi.max()),
         wasted=float(wasted),

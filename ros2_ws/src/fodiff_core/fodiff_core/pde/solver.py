@@ -9,14 +9,14 @@ import numpy.typing as npt
 import scipy.sparse as sp
 
 from fodiff_core.errors import ParameterError, check_finite_array
-from fodiff_core.fractional import CaputoL1
+from fodiff_core.fractional import implicit_derivative
 from fodiff_core.pde.boundary import assemble_boundary
 from fodiff_core.pde.implicit import implicit_solve
 from fodiff_core.pde.laplacian import flux_matrix
 from fodiff_core.pde.metrics import FieldMetrics, field_metrics
 from fodiff_core.pde.model import FieldModel
 from fodiff_core.pde.sources import PointSource, bilinear_weights
-from fodiff_core.pde.spray import Spray, footprints
+from fodiff_core.pde.spray import Spray, spray_inflow
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -28,6 +28,21 @@ def _node_array(name: str, value: npt.ArrayLike, shape: tuple[int, int]) -> Floa
         raise ParameterError(f"{name} has shape {array.shape}; allowed shape {shape}")
     check_finite_array(name, array, "finite reals")
     return array
+
+
+def _check_spray(number: int, position: tuple[float, float], rate: float) -> None:
+    """Raise ParameterError where ``Spray(position, rate)`` would (two floats and a rate)."""
+    try:
+        x, y = position
+        valid = 0.0 <= x <= 1.0 and 0.0 <= y <= 1.0 and rate <= 0.0
+    except (TypeError, ValueError):
+        valid = False
+    if not valid:
+        try:
+            Spray(position, rate)  # its message names the bad value and the allowed range
+        except ParameterError as err:
+            raise ParameterError(f"sprays[{number}]: {err}") from err
+        raise ParameterError(f"sprays[{number}] = {position!r}, {rate!r} is not a spray")
 
 
 class FieldSolver:
@@ -88,18 +103,21 @@ class FieldSolver:
         self._wasted = 0.0
 
         terms = assemble_boundary(grid, model.boundary)
-        self._free = np.flatnonzero(~terms.fixed)
         fixed = np.flatnonzero(terms.fixed)
+        # every node free (no Dirichlet wall): views instead of gathers and scatters
+        self._free: npt.NDArray[np.intp] | slice = (
+            np.flatnonzero(~terms.fixed) if fixed.size else slice(None)
+        )
         start = np.zeros(self._shape) if initial is None else initial
         phi = _node_array("initial", start, self._shape).ravel()
         phi[fixed] = terms.fixed_values[fixed]
         self._phi = phi
         self._free_weights = self._weights[self._free]
 
-        self._derivative = CaputoL1(
-            model.alpha, model.dt, model.lam, shape=(self._free.size,), history=model.history
+        self._derivative = implicit_derivative(
+            model.history, model.alpha, model.dt, model.lam, self._free_weights.shape
         )
-        self._derivative.update(phi[self._free])
+        self._derivative.commit(phi[self._free].copy())  # f_0, checked above
         # eq. (10) times W: k (A + R) is the diffusion with the walls' Robin terms.
         operator = sp.csr_matrix(model.k * (flux_matrix(grid) + sp.diags(terms.robin_diag)))
         rows = operator[self._free]
@@ -108,7 +126,8 @@ class FieldSolver:
         self._solve = implicit_solve(
             grid, model.boundary, clip_negative=model.clip_negative, c0=c0, k=model.k, system=system
         )
-        self._constant = model.k * terms.robin_const[self._free] + rows[:, fixed] @ phi[fixed]
+        constant = model.k * terms.robin_const[self._free] + rows[:, fixed] @ phi[fixed]
+        self._constant: FloatArray | None = constant if constant.any() else None
         # settle(): the last solved phi, not yet in the L1 history, and the next step's
         # spray-free inputs (history term, point sources).
         self._uncommitted: FloatArray | None = None
@@ -146,23 +165,53 @@ class FieldSolver:
             ParameterError: A spray that is not a Spray, a bad forcing array, or a moving
                 source that has left the unit square.
         """
-        memory, prepared_inflow = self._next_inputs()
-        inflow = prepared_inflow.copy()  # the prepared inputs stay whole if this step fails
         for number, spray in enumerate(sprays):
             if not isinstance(spray, Spray):
                 raise ParameterError(f"sprays[{number}] = {spray!r} is not one of Spray")
-        spraying = [spray for spray in sprays if spray.rate != 0.0]  # adding 0 changes nothing
-        if spraying:
-            shares = footprints(
-                self.model.grid, self.model.spray_shape, [spray.position for spray in spraying]
+        self.advance_sprays(
+            [spray.position for spray in sprays], [spray.rate for spray in sprays], forcing
+        )
+
+    def advance_sprays(
+        self,
+        positions: Sequence[tuple[float, float]],
+        rates: Sequence[float],
+        forcing: npt.ArrayLike | None = None,
+    ) -> None:
+        """``advance`` with the sprays as positions and rates, without making Spray objects.
+
+        The sprays are checked as Spray checks them (position in the unit square, rate
+        <= 0), by plain comparisons.
+
+        Raises:
+            ParameterError: A position or rate Spray refuses, ``positions`` and ``rates``
+                of different lengths, a bad forcing array, or a moving source that has
+                left the unit square.
+        """
+        if len(positions) != len(rates):
+            raise ParameterError(
+                f"{len(positions)} spray positions and {len(rates)} rates; allowed: as many"
             )
-            rates = np.array([spray.rate for spray in spraying])
+        spraying = [number for number, rate in enumerate(rates) if rate != 0.0]
+        for number in spraying:  # adding 0 changes nothing: rate 0 is not spread
+            _check_spray(number, positions[number], rates[number])
+        memory, prepared_inflow = self._next_inputs()
+        inflow = prepared_inflow.copy()  # the prepared inputs stay whole if this step fails
+        if spraying:
             # eq. (10): sum_i g(x, y; l_i) u_si, g normalised to a unit discrete integral
-            inflow += rates @ shares.reshape(rates.size, -1)
+            inflow += spray_inflow(
+                self.model.grid,
+                self.model.spray_shape,
+                [positions[number] for number in spraying],
+                [rates[number] for number in spraying],
+            )
         if forcing is not None:
             inflow += self._weights * _node_array("forcing", forcing, self._shape).ravel()
 
-        phi = self._solve(memory + inflow[self._free] + self._constant)
+        rhs = memory + inflow[self._free]
+        if self._constant is not None:
+            rhs += self._constant
+        phi = self._solve(rhs)
         if self.model.clip_negative:
             self._wasted -= float(np.dot(self._free_weights, np.minimum(phi, 0.0)))
             np.maximum(phi, 0.0, out=phi)

@@ -73,12 +73,23 @@ class _Nodes(NamedTuple):
     weights_x: FloatArray
     weights_y: FloatArray
     weights: FloatArray
+    xy: FloatArray  # x then y
+    weights_xy: FloatArray  # weights_x then weights_y
 
 
 @lru_cache(maxsize=16)
 def _nodes(grid: Grid) -> _Nodes:
     # Every robot sprays every step: build the arrays that depend only on the grid once.
-    arrays = (grid.x(), grid.y(), grid.weights_x(), grid.weights_y(), grid.node_weights())
+    x, y, weights_x, weights_y = grid.x(), grid.y(), grid.weights_x(), grid.weights_y()
+    arrays = (
+        x,
+        y,
+        weights_x,
+        weights_y,
+        grid.node_weights(),
+        np.concatenate([x, y]),
+        np.concatenate([weights_x, weights_y]),
+    )
     for array in arrays:
         array.setflags(write=False)
     return _Nodes(*arrays)
@@ -90,13 +101,28 @@ def _nodes(grid: Grid) -> _Nodes:
 # bit for bit whatever the other rows.
 
 
-def _gaussian(grid: Grid, shape: SprayShape, x: FloatArray, y: FloatArray) -> FloatArray:
-    # Separable: g = gx(x) gy(y), so the discrete integral factorises too.
+def _gaussian_factors(
+    grid: Grid, shape: SprayShape, x: FloatArray, y: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """The gaussian's axis factors ``(gx, gy)``, ``(m, nx + 1)`` and ``(m, ny + 1)``.
+
+    Separable: g = gx(x) gy(y), so the discrete integral factorises too. Both axes in one
+    ``(m, nx + ny + 2)`` array: the same arithmetic per element in half the numpy calls.
+    """
     nodes = _nodes(grid)
-    gx = nodes.weights_x * np.exp(-0.5 * ((nodes.x - x[:, np.newaxis]) / shape.sigma) ** 2)
-    gy = nodes.weights_y * np.exp(-0.5 * ((nodes.y - y[:, np.newaxis]) / shape.sigma) ** 2)
+    columns = grid.nx + 1
+    where = np.empty((x.size, columns + grid.ny + 1))
+    where[:, :columns] = x[:, np.newaxis]
+    where[:, columns:] = y[:, np.newaxis]
+    both = nodes.weights_xy * np.exp(-0.5 * ((nodes.xy - where) / shape.sigma) ** 2)
+    gx, gy = both[:, :columns], both[:, columns:]
     gx /= gx.sum(axis=1, keepdims=True)
     gy /= gy.sum(axis=1, keepdims=True)
+    return gx, gy
+
+
+def _gaussian(grid: Grid, shape: SprayShape, x: FloatArray, y: FloatArray) -> FloatArray:
+    gx, gy = _gaussian_factors(grid, shape, x, y)
     return gy[:, :, np.newaxis] * gx[:, np.newaxis, :]
 
 
@@ -138,6 +164,46 @@ def footprints(
     """
     xy = np.array(positions, dtype=np.float64).reshape(-1, 2)
     return SPRAY_SHAPES[shape.kind](grid, shape, xy[:, 0], xy[:, 1])
+
+
+# m positions (x, y arrays) and rates -> sum_i rate_i w g_i, flat (ny + 1) * (nx + 1)
+Inflow = Callable[[Grid, SprayShape, FloatArray, FloatArray, FloatArray], FloatArray]
+
+
+def _gaussian_inflow(
+    grid: Grid, shape: SprayShape, x: FloatArray, y: FloatArray, rates: FloatArray
+) -> FloatArray:
+    # sum_i (rate_i gy_i) outer gx_i: 2 (m, n) factors, never the (m, ny + 1, nx + 1) shares
+    gx, gy = _gaussian_factors(grid, shape, x, y)
+    gy *= rates[:, np.newaxis]
+    inflow: FloatArray = np.einsum("iy,ix->yx", gy, gx).ravel()
+    return inflow
+
+
+def _footprint_inflow(
+    grid: Grid, shape: SprayShape, x: FloatArray, y: FloatArray, rates: FloatArray
+) -> FloatArray:
+    shares = SPRAY_SHAPES[shape.kind](grid, shape, x, y)
+    inflow: FloatArray = np.einsum("i,ij->j", rates, shares.reshape(rates.size, -1))
+    return inflow
+
+
+_INFLOWS: dict[str, Inflow] = {"gaussian": _gaussian_inflow}  # else from the footprints
+
+
+def spray_inflow(
+    grid: Grid, shape: SprayShape, positions: Sequence[tuple[float, float]], rates: Sequence[float]
+) -> FloatArray:
+    """``sum_i rates[i] * footprints(grid, shape, positions)[i]``, flat row-major (eq. 10).
+
+    The amount per unit time the sprays put into each node. The gaussian is summed from its
+    axis factors (equal to the footprints' sum to round-off); einsum keeps the sum in
+    spray order for every node, so it does not depend on the grid's size or on threads.
+    """
+    xy = np.array(positions, dtype=np.float64).reshape(-1, 2)
+    weights = np.array(rates, dtype=np.float64)
+    inflow = _INFLOWS.get(shape.kind, _footprint_inflow)
+    return inflow(grid, shape, xy[:, 0], xy[:, 1], weights)
 
 
 def footprint(grid: Grid, shape: SprayShape, position: tuple[float, float]) -> FloatArray:

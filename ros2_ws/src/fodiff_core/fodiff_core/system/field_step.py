@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from fodiff_core.errors import StepOrderError
-from fodiff_core.pde import FieldSolver, Spray
+from fodiff_core.pde import FieldSolver
 from fodiff_core.scenario import Scenario
 from fodiff_core.sensing import SensorNetwork, SensorNoise
 from fodiff_core.system.builders import check_sources_in_square, field_model, point_sources
@@ -66,6 +66,7 @@ class FieldStep:
 
         Raises:
             StepOrderError: a command for another step, or two commands from one robot.
+            ParameterError: a position outside the unit square or a positive rate.
         """
         ordered = sorted(commands, key=lambda command: command.robot_id)
         ids = [command.robot_id for command in ordered]
@@ -77,7 +78,9 @@ class FieldStep:
                     f"spray command of robot {command.robot_id} is for step {command.step}; "
                     f"the field is at step {self.step}"
                 )
-        self._solver.advance([Spray(command.position, command.rate) for command in ordered])
+        self._solver.advance_sprays(
+            [command.position for command in ordered], [command.rate for command in ordered]
+        )
 
     def settle(self) -> None:
         """Do now the part of the next ``advance`` that needs no spray (``FieldSolver.settle``).
