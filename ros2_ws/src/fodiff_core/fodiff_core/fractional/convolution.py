@@ -101,7 +101,9 @@ class SOEConvolution:
         self._weights = np.concatenate([tail.coefficients, weights.exact(local)[1:][::-1]])
         self._rows = np.zeros((terms + local - 1, width))
         self._states = self._rows[:terms]
-        self._ratios = tail.ratios[:, np.newaxis]
+        # the ratios repeated along the row: numpy multiplies two contiguous arrays about
+        # twice as fast as an array by a broadcast column (the same products, bit for bit)
+        self._ratios = np.repeat(tail.ratios[:, np.newaxis], width, axis=1)
         self._incoming = np.zeros(width)
         self._max_lag = tail.max_lag
         self._t_max = mode.t_max
