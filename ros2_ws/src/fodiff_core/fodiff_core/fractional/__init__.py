@@ -9,6 +9,7 @@ from .oustaloup import OustaloupFilter, OustaloupHistory, oustaloup_zpk
 from .oustaloup_caputo import OustaloupCaputo, oustaloup_modes
 from .oustaloup_integral import OustaloupIntegral
 from .soe import ExponentialSum, grunwald_soe, power_law_soe
+from .streaming import ImplicitDerivative
 
 __all__ = [
     "INTEGRAL_METHODS",
@@ -16,6 +17,7 @@ __all__ = [
     "ExactHistory",
     "ExponentialSum",
     "HistoryMode",
+    "ImplicitDerivative",
     "IntegralSpec",
     "OustaloupCaputo",
     "OustaloupFilter",

@@ -5,20 +5,21 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
 
 from fodiff_core.errors import FodiffError
 
 from .convolution import make_convolution
 from .history import ExactHistory, HistoryMode
-from .samples import as_sample, check_shape
+from .samples import check_shape
+from .streaming import ImplicitDerivative
 from .weights import L1Weights
 
 FloatArray = NDArray[np.float64]
 _EXACT = ExactHistory()
 
 
-class CaputoL1:
+class CaputoL1(ImplicitDerivative):
     """Tempered Caputo derivative ``D^{α,λ} f = e^{-λt} D^α (e^{λt} f)`` of eq. (10), by L1.
 
     With ``d = e^{-λ dt}`` and ``x_k = f_k - d f_{k-1}``,
@@ -64,16 +65,6 @@ class CaputoL1:
         self._value = np.zeros(self._shape)
         self._step = -1
 
-    @property
-    def step(self) -> int:
-        """Index k of the last committed sample f_k (-1 before the first update)."""
-        return self._step
-
-    @property
-    def value(self) -> FloatArray:
-        """The last value returned by ``update`` (zeros before; ``commit`` forms none)."""
-        return self._value.copy()
-
     def memory(self) -> FloatArray:
         """The history part of the next step: ``D f(t_{n+1}) = c0 f_{n+1} - memory()``.
 
@@ -84,21 +75,6 @@ class CaputoL1:
             raise FodiffError("CaputoL1.memory() needs the initial value: call update(f_0) first")
         result: FloatArray = self.c0 * self._decay * self._last - self._convolution.history()
         return result
-
-    def update(self, sample: ArrayLike) -> FloatArray:
-        """Commit ``f_{n+1}`` (the first call: ``f_0``) and return ``D f(t_{n+1})``.
-
-        Raises:
-            ParameterError: the sample has the wrong shape or a non-finite entry.
-        """
-        value = as_sample("CaputoL1.update(sample)", sample, self._shape)
-        if self._last is None:
-            self._value = np.zeros(self._shape)
-        else:
-            # eq. (1) on e^{λt} f (the tempered derivative of eq. 10), L1 scheme
-            self._value = np.asarray(self.c0 * value - self.memory())
-        self.commit(value)
-        return self._value.copy()
 
     def commit(self, value: FloatArray) -> None:
         """Commit ``f_{n+1}`` without forming ``D f(t_{n+1})``, for a checked sample.
