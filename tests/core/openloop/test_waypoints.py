@@ -6,8 +6,7 @@ import numpy as np
 import pytest
 from fodiff_core import driver
 from fodiff_core.errors import ParameterError
-from fodiff_core.openloop import WaypointPath
-from fodiff_core.scenario import Scenario
+from fodiff_core.scenario import Scenario, robot_path
 from fodiff_testing.runs import short
 
 # Every robot parked around the source (0.8, 0.2), or in the far corner, by t = 0.9 s.
@@ -23,7 +22,7 @@ def _along(waypoints: str) -> Scenario:
 
 
 def test_the_path_is_linear_between_waypoints_and_holds_after_the_last():
-    path = WaypointPath.of(
+    path = robot_path(
         _along("0.5, 0.5, 0.5, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6; 1.5, 1, 1, 0, 0, 1, 0, 0, 1"), 1
     )
     assert path is not None
@@ -38,7 +37,7 @@ def test_the_path_is_linear_between_waypoints_and_holds_after_the_last():
 
 
 def test_no_path_under_cvt_motion():
-    assert WaypointPath.of(Scenario(), 0) is None
+    assert robot_path(Scenario(), 0) is None
 
 
 def test_the_robots_follow_the_path_and_still_spray_closed_loop():
@@ -46,7 +45,7 @@ def test_the_robots_follow_the_path_and_still_spray_closed_loop():
     dt = result.scenario.field.dt
     for k in (0, 100, 225, 350):
         for robot in range(4):
-            expected = WaypointPath.of(result.scenario, robot).position(k * dt)
+            expected = robot_path(result.scenario, robot).position(k * dt)
             assert tuple(result.positions[k, robot]) == expected
     assert np.all(result.spray_rates[:250] == 0)  # the spray law waits for t_on
     assert np.all(result.spray_rates[251:] < 0)
@@ -88,7 +87,7 @@ def test_a_path_parking_the_robots_on_the_source_beats_one_parking_them_in_a_cor
         ),
         ({"motion.path": "waypoints"}, r"motion\.waypoints is empty"),
         ({"motion.waypoints": "1, 0.5, 0.5"}, r"motion\.waypoints is set but motion\.path = 'cvt'"),
-        ({"motion.path": "line"}, r"motion\.path = 'line'"),
+        ({"motion.path": "spiral"}, r"motion\.path = 'spiral'"),
         (
             {
                 "motion.path": "waypoints",

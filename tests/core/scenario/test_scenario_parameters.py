@@ -25,7 +25,7 @@ def _leaf_fields(obj, prefix=""):
 def test_parameter_specs_cover_every_scenario_field_once():
     names = [spec.name for spec in parameter_specs()]
     assert names == _leaf_fields(Scenario())
-    assert len(set(names)) == len(names) == 67
+    assert len(set(names)) == len(names) == 77
 
 
 def test_spec_defaults_are_the_papers_static_scenario():

@@ -61,13 +61,23 @@
       form: "plain"  # motion law: plain (eq. 20) or scaled by the cell mass (eq. 23)
       max_speed: 0.0  # speed limit h_vel (eq. 15), length/s; 0 = unlimited
       max_accel: 0.0  # acceleration limit h_acc (eq. 15), length/s^2; 0 = unlimited
-      path: "cvt"  # motion: closed-loop towards the cell centroid (eq. 20) or open-loop along motion.waypoints
+      path: "cvt"  # motion: closed-loop towards the cell centroid (eq. 20), or open-loop along motion.waypoints, a circle (eq. 29, motion.circle_*) or a line (motion.line_*)
       waypoints: ""  # open-loop path: rows 't, x0, y0, x1, y1, ...' (one point per robot) separated by ';', times increasing from > 0 s, linear between, from robots.initial_positions at t = 0
+      circle_cx: 0.5  # circle path: centre x (eq. 29), length
+      circle_cy: 0.2  # circle path: centre y (eq. 29), length
+      circle_radius: 0.3  # circle path: radius (eq. 29), length; robot i starts at the angle 2 pi i / robots.count
+      circle_period: 50.0  # circle path: period of one counter-clockwise turn (eq. 29), s
+      line_vx: 0.0  # line path: velocity x from robots.initial_positions, length/s
+      line_vy: 0.0  # line path: velocity y from robots.initial_positions, length/s
+      law: "fopi"  # motion law: fopi (eq. 20), pi (beta = 1), p (h_i = 0), or a class 'module.path:ClassName' importable from PYTHONPATH (docs/core_api.md)
+      law_params: ""  # the motion law class's own parameters, 'name: number, ...'; built-ins: none
     spray:
       hpr: 10.0  # proportional spray gain h_pr (eq. 26), 1/s
       hir: 15.0  # integral spray gain h_ir (eq. 26), 1/s^(1+gamma)
       gamma: 0.7  # order of the spray integral (eq. 26), 1
       capacity: 0.0  # neutraliser each robot carries, amount; 0 = unlimited
+      law: "fopi"  # spray law: fopi (eq. 26), pi (gamma = 1), p (h_ir = 0), or a class 'module.path:ClassName' importable from PYTHONPATH (docs/core_api.md)
+      law_params: ""  # the spray law class's own parameters, 'name: number, ...'; built-ins: none
     coverage:
       sensing_radius: 0.25  # sensing radius r_i of the spray law's mean (section 4.5), length
     sensing:

@@ -16,6 +16,7 @@ from types import MappingProxyType
 
 import numpy as np
 
+from fodiff_core.control.checks import check_law_params
 from fodiff_core.errors import check_choice, check_real
 from fodiff_core.fractional import ExactHistory, HistoryMode, IntegralSpec, make_integral
 
@@ -39,6 +40,9 @@ class MotionGains:
         form: ``"plain"`` (eq. 20) or ``"mass"`` (eq. 23, scaled by the cell mass).
         method: discretisation of the integral, see ``fodiff_core.fractional.IntegralSpec``.
         history: history mode of the integral.
+        law: the motion law, by name (``fopi``, ``pi``, ``p``) or ``module.path:ClassName``
+            (``fodiff_core.control.laws``).
+        law_params: the law's own parameters, ``(name, value)`` pairs.
     """
 
     hp: float = 6.0
@@ -48,6 +52,8 @@ class MotionGains:
     form: str = "plain"
     method: str = "trapezoid"
     history: HistoryMode = field(default_factory=ExactHistory)
+    law: str = "fopi"
+    law_params: tuple[tuple[str, float], ...] = ()
 
     def __post_init__(self) -> None:
         for name in ("hp", "hi", "hv"):
@@ -56,6 +62,7 @@ class MotionGains:
             self, "beta", check_real("beta", self.beta, low=0.0, high=1.0, low_open=True)
         )
         check_choice("form", self.form, tuple(sorted(FORMS)))
+        object.__setattr__(self, "law_params", check_law_params(self.law, self.law_params))
 
     @property
     def integral_spec(self) -> IntegralSpec:

@@ -22,8 +22,9 @@ from numpy.typing import ArrayLike
 
 from fodiff_core.control.checks import check_point
 from fodiff_core.control.dynamics import Dynamics, integrate
-from fodiff_core.control.motion import MotionGains, MotionLaw
-from fodiff_core.control.spray import SprayGains, SprayLaw
+from fodiff_core.control.laws import motion_law, spray_law
+from fodiff_core.control.motion import MotionGains
+from fodiff_core.control.spray import SprayGains
 from fodiff_core.errors import ParameterError, StepOrderError, check_finite_array, check_real
 
 # A time within this fraction of dt of a step time is that step (k * dt rounding).
@@ -121,8 +122,8 @@ class RobotBatch:
                 f"allowed range [0.0, h_vel = {params.dynamics.h_vel!r}]"
             )
         self.robots = robots
-        self._motion = MotionLaw(params.motion, self.dt, robots)
-        self._spray = SprayLaw(params.spray, self.dt, robots)
+        self._motion = motion_law(params.motion, self.dt, robots)  # motion.law
+        self._spray = spray_law(params.spray, self.dt, robots)  # spray.law
         self._step = 0
         self._controlled = False  # control() done at this step, advance() due
 

@@ -6,9 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fodiff_core.scenario import Scenario, waypoint_rows
-
-Point = tuple[float, float]
+from fodiff_core.openloop.path import Point
 
 
 @dataclass(frozen=True)
@@ -22,21 +20,6 @@ class WaypointPath:
 
     times: tuple[float, ...]
     points: tuple[Point, ...]
-
-    @classmethod
-    def of(cls, scenario: Scenario, robot_id: int) -> WaypointPath | None:
-        """Robot ``robot_id``'s path (``motion.waypoints``), None when ``motion.path`` is cvt.
-
-        The path starts at the robot's initial position at t = 0.
-        """
-        rows = waypoint_rows(scenario.motion, scenario.robots.count)
-        if not rows:
-            return None
-        start = scenario.robots.positions()[robot_id]
-        return cls(
-            times=(0.0, *(row[0] for row in rows)),
-            points=(start, *((row[1 + 2 * robot_id], row[2 + 2 * robot_id]) for row in rows)),
-        )
 
     def position(self, t: float) -> Point:
         """Where the path is at ``t``."""

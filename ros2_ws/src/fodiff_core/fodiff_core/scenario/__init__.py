@@ -15,9 +15,9 @@ from fodiff_core.scenario.model import (
     WallSettings,
     parameter_specs,
     steps_in,
-    waypoint_rows,
 )
 from fodiff_core.scenario.params import ParamSpec, ParamType, ParamValue
+from fodiff_core.scenario.paths import PATHS, check_paths, robot_path, waypoint_rows
 from fodiff_core.scenario.presets import PRESETS, preset, swarm, with_run_options
 from fodiff_core.scenario.yaml_io import (
     export_presets,
@@ -27,6 +27,7 @@ from fodiff_core.scenario.yaml_io import (
 )
 
 __all__ = [
+    "PATHS",
     "PRESETS",
     "BoundarySettings",
     "ControlSettings",
@@ -43,11 +44,13 @@ __all__ = [
     "SourceSettings",
     "SpraySettings",
     "WallSettings",
+    "check_paths",
     "export_presets",
     "flat_parameters",
     "load_scenario",
     "parameter_specs",
     "preset",
+    "robot_path",
     "scenario_yaml",
     "steps_in",
     "swarm",

@@ -15,6 +15,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from fodiff_core.control import MOTION_KIND, SPRAY_KIND, check_law, parse_law_params
 from fodiff_core.errors import ParameterError
 from fodiff_core.scenario.params import (
     SECTION,
@@ -25,6 +26,7 @@ from fodiff_core.scenario.params import (
     validate_section,
     walk,
 )
+from fodiff_core.scenario.paths import check_paths
 
 
 @dataclass(frozen=True)
@@ -207,9 +209,9 @@ class MotionSettings:
     path: str = setting(
         "cvt",
         "str",
-        "motion: closed-loop towards the cell centroid (eq. 20) or open-loop along "
-        "motion.waypoints",
-        choices=("cvt", "waypoints"),
+        "motion: closed-loop towards the cell centroid (eq. 20), or open-loop along "
+        "motion.waypoints, a circle (eq. 29, motion.circle_*) or a line (motion.line_*)",
+        choices=("cvt", "waypoints", "circle", "line"),
     )
     waypoints: str = setting(
         "",
@@ -217,9 +219,45 @@ class MotionSettings:
         "open-loop path: rows 't, x0, y0, x1, y1, ...' (one point per robot) separated by ';', "
         "times increasing from > 0 s, linear between, from robots.initial_positions at t = 0",
     )
+    circle_cx: float = setting(
+        0.5, "float", "circle path: centre x (eq. 29), length", low=0.0, high=1.0
+    )
+    circle_cy: float = setting(
+        0.2, "float", "circle path: centre y (eq. 29), length", low=0.0, high=1.0
+    )
+    circle_radius: float = setting(
+        0.3,
+        "float",
+        "circle path: radius (eq. 29), length; robot i starts at the angle 2 pi i / robots.count",
+        low=0.0,
+        high=1.0,
+    )
+    circle_period: float = setting(
+        50.0,
+        "float",
+        "circle path: period of one counter-clockwise turn (eq. 29), s",
+        low=0.0,
+        low_open=True,
+    )
+    line_vx: float = setting(
+        0.0, "float", "line path: velocity x from robots.initial_positions, length/s"
+    )
+    line_vy: float = setting(
+        0.0, "float", "line path: velocity y from robots.initial_positions, length/s"
+    )
+    law: str = setting(
+        "fopi",
+        "str",
+        "motion law: fopi (eq. 20), pi (beta = 1), p (h_i = 0), or a class "
+        "'module.path:ClassName' importable from PYTHONPATH (docs/core_api.md)",
+    )
+    law_params: str = setting(
+        "", "str", "the motion law class's own parameters, 'name: number, ...'; built-ins: none"
+    )
 
     def __post_init__(self) -> None:
         validate_section(self, "motion")
+        check_law(MOTION_KIND, self.law, parse_law_params(MOTION_KIND.params_key, self.law_params))
 
 
 @dataclass(frozen=True)
@@ -234,9 +272,19 @@ class SpraySettings:
     capacity: float = setting(
         0.0, "float", "neutraliser each robot carries, amount; 0 = unlimited", low=0.0
     )
+    law: str = setting(
+        "fopi",
+        "str",
+        "spray law: fopi (eq. 26), pi (gamma = 1), p (h_ir = 0), or a class "
+        "'module.path:ClassName' importable from PYTHONPATH (docs/core_api.md)",
+    )
+    law_params: str = setting(
+        "", "str", "the spray law class's own parameters, 'name: number, ...'; built-ins: none"
+    )
 
     def __post_init__(self) -> None:
         validate_section(self, "spray")
+        check_law(SPRAY_KIND, self.law, parse_law_params(SPRAY_KIND.params_key, self.law_params))
 
 
 @dataclass(frozen=True)
@@ -382,56 +430,6 @@ class RunSettings:
         validate_section(self, "run")
 
 
-def waypoint_rows(motion: MotionSettings, count: int) -> tuple[tuple[float, ...], ...]:
-    """The rows ``(t, x0, y0, ..., x_{m-1}, y_{m-1})`` of ``motion.waypoints``, validated.
-
-    Raises:
-        ParameterError: naming ``motion.waypoints``: rows given while ``motion.path`` is
-            ``cvt``, none while it is ``waypoints``, a row of the wrong length or not numbers,
-            times not increasing from > 0, or a point outside the unit square.
-    """
-    text = motion.waypoints.strip()
-    if motion.path != "waypoints":
-        if text:
-            raise ParameterError(
-                f"motion.waypoints is set but motion.path = {motion.path!r}; set motion.path "
-                "to 'waypoints' to follow it, or leave motion.waypoints empty"
-            )
-        return ()
-    width = 1 + 2 * count
-    shape = f"rows of {width} numbers (t, x0, y0, ..., x{count - 1}, y{count - 1}) separated by ';'"
-    if not text:
-        raise ParameterError(f"motion.waypoints is empty; motion.path = 'waypoints' needs {shape}")
-    rows = []
-    previous = 0.0
-    for number, line in enumerate(text.split(";")):
-        try:
-            row = tuple(float(item) for item in line.replace(",", " ").split())
-        except ValueError:
-            raise ParameterError(
-                f"motion.waypoints row {number} = {line.strip()!r} is not numbers; {shape}"
-            ) from None
-        if len(row) != width or not all(math.isfinite(value) for value in row):
-            raise ParameterError(
-                f"motion.waypoints row {number} = {line.strip()!r} has {len(row)} numbers; "
-                f"robots.count = {count} needs {shape}"
-            )
-        if not row[0] > previous:
-            raise ParameterError(
-                f"motion.waypoints row {number}: t = {row[0]!r} s is not after {previous!r} s; "
-                "times must increase (t = 0 is robots.initial_positions)"
-            )
-        outside = [value for value in row[1:] if not 0.0 <= value <= 1.0]
-        if outside:
-            raise ParameterError(
-                f"motion.waypoints row {number} (t = {row[0]!r} s): {outside[0]!r} is outside "
-                "the unit square; allowed range [0.0, 1.0]"
-            )
-        rows.append(row)
-        previous = row[0]
-    return tuple(rows)
-
-
 def steps_in(name: str, seconds: float, dt: float) -> int:
     """Return ``seconds / dt`` as an int, or raise ParameterError if it is not a whole number.
 
@@ -470,7 +468,7 @@ class Scenario:
             raise ParameterError(
                 f"control.cvt_period = {self.control.cvt_period!r} is shorter than field.dt"
             )
-        waypoint_rows(self.motion, self.robots.count)
+        check_paths(self)
         counts = self.sensing.counts(self.field.nx, self.field.ny)
         if self.sensing.onboard != "off" and counts != (self.field.nx - 1, self.field.ny - 1):
             raise ParameterError(

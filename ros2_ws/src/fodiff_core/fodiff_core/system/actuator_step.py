@@ -12,8 +12,7 @@ import numpy.typing as npt
 
 from fodiff_core.control import Robot, RobotBatch
 from fodiff_core.errors import StepOrderError, check_int
-from fodiff_core.openloop import WaypointPath
-from fodiff_core.scenario import Scenario
+from fodiff_core.scenario import Scenario, robot_path
 from fodiff_core.system.builders import robot_params
 from fodiff_core.system.snapshots import ActuatorSnapshot, CoverageSnapshot, SprayCommandData
 
@@ -38,9 +37,9 @@ class ActuatorStep:
         self._robot = Robot(
             robot_params(scenario), scenario.field.dt, scenario.robots.positions()[robot_id]
         )
-        # motion.path = waypoints: the robot is where its path is (open loop); its spray law
-        # stays closed-loop (eq. 26 on its cell's mean).
-        self._path = WaypointPath.of(scenario, robot_id) if self._enabled else None
+        # motion.path = waypoints, circle, line: the robot is where its path is (open loop);
+        # its spray law stays closed-loop (eq. 26 on its cell's mean).
+        self._path = robot_path(scenario, robot_id) if self._enabled else None
         self._step = 0
         self._motion: np.ndarray | None = None
 
@@ -130,10 +129,10 @@ class ActuatorBatch:
         self._robots = RobotBatch(
             robot_params(scenario), scenario.field.dt, scenario.robots.positions()
         )
-        # motion.path = waypoints: each robot is where its path is (open loop), as in
-        # ActuatorStep; the spray laws stay closed-loop.
+        # motion.path = waypoints, circle, line: each robot is where its path is (open loop),
+        # as in ActuatorStep; the spray laws stay closed-loop.
         self._paths = (
-            [WaypointPath.of(scenario, robot_id) for robot_id in range(self._robots.robots)]
+            [robot_path(scenario, robot_id) for robot_id in range(self._robots.robots)]
             if self._enabled
             else []
         )

@@ -9,7 +9,15 @@ import math
 from collections.abc import Callable, Mapping
 from types import MappingProxyType
 
-from fodiff_core.control import Dynamics, MotionGains, RobotParams, SprayGains
+from fodiff_core.control import (
+    MOTION_KIND,
+    SPRAY_KIND,
+    Dynamics,
+    MotionGains,
+    RobotParams,
+    SprayGains,
+    parse_law_params,
+)
 from fodiff_core.errors import ParameterError
 from fodiff_core.fractional import ExactHistory, HistoryMode, SOEHistory
 from fodiff_core.pde import (
@@ -133,6 +141,8 @@ def robot_params(scenario: Scenario) -> RobotParams:
             form=motion.form,
             method=method,
             history=history,
+            law=motion.law,
+            law_params=parse_law_params(MOTION_KIND.params_key, motion.law_params),
         ),
         spray=SprayGains(
             hpr=spray.hpr,
@@ -141,6 +151,8 @@ def robot_params(scenario: Scenario) -> RobotParams:
             capacity=_unlimited_if_zero(spray.capacity),
             method=method,
             history=history,
+            law=spray.law,
+            law_params=parse_law_params(SPRAY_KIND.params_key, spray.law_params),
         ),
         dynamics=Dynamics(
             order=motion.order,
