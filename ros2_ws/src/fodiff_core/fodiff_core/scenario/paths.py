@@ -145,16 +145,17 @@ def check_paths(scenario: Scenario) -> None:
             "the same point; allowed range (0.0, 1.0] for more than one robot"
         )
     dt, steps = scenario.field.dt, scenario.n_steps
+    exits = []
     for robot_id in range(count):
         path = build(scenario, robot_id)
-        if path.surely_inside(steps * dt):
-            continue
-        exit_ = first_exit(path, dt, steps)
+        exit_ = None if path.surely_inside(steps * dt) else first_exit(path, dt, steps)
         if exit_ is not None:
-            t, (x, y) = exit_
-            raise ParameterError(
-                f"motion.path = {motion.path!r} ({settings}) takes robot {robot_id} out of the "
-                f"unit square at t = {t:.6g} s, to ({x:.6g}, {y:.6g}); the run lasts "
-                f"{steps * dt:.6g} s: choose a path inside [0, 1] x [0, 1] or a shorter "
-                "run.duration"
-            )
+            exits.append((exit_[0], robot_id, exit_[1]))
+    if exits:
+        t, robot_id, (x, y) = min(exits)  # the first robot out
+        raise ParameterError(
+            f"motion.path = {motion.path!r} ({settings}) takes robot {robot_id} out of the "
+            f"unit square at t = {t:.6g} s, to ({x:.6g}, {y:.6g}); the run lasts "
+            f"{steps * dt:.6g} s: choose a path inside [0, 1] x [0, 1] or a shorter "
+            "run.duration"
+        )
