@@ -17,7 +17,7 @@ from fodiff_core.control import (
     SprayGains,
 )
 from fodiff_core.errors import ParameterError
-from fodiff_core.scenario import Scenario
+from fodiff_core.scenario import BUILT_IN_LAWS, Scenario
 from fodiff_testing import user_laws
 from fodiff_testing.runs import short
 
@@ -60,7 +60,7 @@ def _same(a: dict[str, np.ndarray], b: dict[str, np.ndarray]) -> None:
 
 
 def test_the_built_in_laws_are_fopi_pi_and_p():
-    assert sorted(MOTION_LAWS) == sorted(SPRAY_LAWS) == ["fopi", "p", "pi"]
+    assert tuple(MOTION_LAWS) == tuple(SPRAY_LAWS) == BUILT_IN_LAWS == ("fopi", "pi", "p")
     assert MotionGains().law == SprayGains().law == "fopi"
 
 

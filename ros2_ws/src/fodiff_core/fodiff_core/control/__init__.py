@@ -8,19 +8,7 @@ builds the laws by name (``fopi``, ``pi``, ``p``, or a user's ``module.path:Clas
 """
 
 from fodiff_core.control.dynamics import ORDERS, Dynamics, DynamicsOrder, integrate, saturate
-from fodiff_core.control.laws import (
-    MOTION_KIND,
-    MOTION_LAWS,
-    SPRAY_KIND,
-    SPRAY_LAWS,
-    ForceLaw,
-    LawKind,
-    check_law,
-    law_class,
-    motion_law,
-    parse_law_params,
-    spray_law,
-)
+from fodiff_core.control.laws import MOTION_LAWS, SPRAY_LAWS, ForceLaw, motion_law, spray_law
 from fodiff_core.control.motion import FORMS, MotionGains, MotionLaw
 from fodiff_core.control.robot import (
     PAPER_PARAMS,
@@ -34,11 +22,9 @@ from fodiff_core.control.spray import FOPISpray, RateLaw, SprayGains, SprayLaw
 
 __all__ = [
     "FORMS",
-    "MOTION_KIND",
     "MOTION_LAWS",
     "ORDERS",
     "PAPER_PARAMS",
-    "SPRAY_KIND",
     "SPRAY_LAWS",
     "BatchCommand",
     "Command",
@@ -46,7 +32,6 @@ __all__ = [
     "DynamicsOrder",
     "FOPISpray",
     "ForceLaw",
-    "LawKind",
     "MotionGains",
     "MotionLaw",
     "RateLaw",
@@ -55,11 +40,8 @@ __all__ = [
     "RobotParams",
     "SprayGains",
     "SprayLaw",
-    "check_law",
     "integrate",
-    "law_class",
     "motion_law",
-    "parse_law_params",
     "saturate",
     "spray_law",
 ]

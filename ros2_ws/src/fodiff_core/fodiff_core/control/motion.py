@@ -16,9 +16,9 @@ from types import MappingProxyType
 
 import numpy as np
 
-from fodiff_core.control.checks import check_law_params
 from fodiff_core.errors import check_choice, check_real
 from fodiff_core.fractional import ExactHistory, HistoryMode, IntegralSpec, make_integral
+from fodiff_core.scenario.laws import check_law_params
 
 FORMS: Mapping[str, Callable[[np.ndarray], np.ndarray | float]] = MappingProxyType(
     {

@@ -18,9 +18,9 @@ from typing import Protocol
 
 import numpy as np
 
-from fodiff_core.control.checks import check_law_params
 from fodiff_core.errors import check_real
 from fodiff_core.fractional import ExactHistory, HistoryMode, IntegralSpec, make_integral
+from fodiff_core.scenario.laws import check_law_params
 
 
 @dataclass(frozen=True)

@@ -1,5 +1,14 @@
 """Scenarios: the typed description of a run, its parameter table, presets and YAML files."""
 
+from fodiff_core.scenario.laws import (
+    BUILT_IN_LAWS,
+    MOTION_KIND,
+    SPRAY_KIND,
+    LawKind,
+    check_law,
+    law_class,
+    parse_law_params,
+)
 from fodiff_core.scenario.model import (
     BoundarySettings,
     ControlSettings,
@@ -27,12 +36,16 @@ from fodiff_core.scenario.yaml_io import (
 )
 
 __all__ = [
+    "BUILT_IN_LAWS",
+    "MOTION_KIND",
     "PATHS",
     "PRESETS",
+    "SPRAY_KIND",
     "BoundarySettings",
     "ControlSettings",
     "CoverageSettings",
     "FieldSettings",
+    "LawKind",
     "MotionSettings",
     "ParamSpec",
     "ParamType",
@@ -44,11 +57,14 @@ __all__ = [
     "SourceSettings",
     "SpraySettings",
     "WallSettings",
+    "check_law",
     "check_paths",
     "export_presets",
     "flat_parameters",
+    "law_class",
     "load_scenario",
     "parameter_specs",
+    "parse_law_params",
     "preset",
     "robot_path",
     "scenario_yaml",

@@ -15,8 +15,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from fodiff_core.control import MOTION_KIND, SPRAY_KIND, check_law, parse_law_params
 from fodiff_core.errors import ParameterError
+from fodiff_core.scenario.laws import MOTION_KIND, SPRAY_KIND, check_law, parse_law_params
 from fodiff_core.scenario.params import (
     SECTION,
     ParamSpec,

@@ -9,15 +9,7 @@ import math
 from collections.abc import Callable, Mapping
 from types import MappingProxyType
 
-from fodiff_core.control import (
-    MOTION_KIND,
-    SPRAY_KIND,
-    Dynamics,
-    MotionGains,
-    RobotParams,
-    SprayGains,
-    parse_law_params,
-)
+from fodiff_core.control import Dynamics, MotionGains, RobotParams, SprayGains
 from fodiff_core.errors import ParameterError
 from fodiff_core.fractional import ExactHistory, HistoryMode, SOEHistory
 from fodiff_core.pde import (
@@ -31,7 +23,15 @@ from fodiff_core.pde import (
     StaticPath,
     Wall,
 )
-from fodiff_core.scenario import FieldSettings, Scenario, SourceSettings, WallSettings
+from fodiff_core.scenario import (
+    MOTION_KIND,
+    SPRAY_KIND,
+    FieldSettings,
+    Scenario,
+    SourceSettings,
+    WallSettings,
+    parse_law_params,
+)
 
 HISTORIES: Mapping[str, Callable[[FieldSettings], HistoryMode]] = MappingProxyType(
     {
