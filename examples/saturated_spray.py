@@ -8,7 +8,7 @@ Use it from a scenario file, with the repository root on ``PYTHONPATH``::
 
     spray:
       law: "examples.saturated_spray:SaturatedSpray"
-      law_params: "limit: 0.5"
+      law_params: "limit=0.5"
 
 The interface (docs/core_api.md, "Control laws"): built as ``SaturatedSpray(gains, dt,
 robots, **law_params)``; from ``control.t_on`` on, ``rate(means)`` once a step with one mean

@@ -25,5 +25,5 @@ def import_examples(monkeypatch: pytest.MonkeyPatch) -> None:
 def saturated(limit: float) -> Scenario:
     """The short static scenario, spraying with the example law saturated at ``limit``."""
     base = short("static")
-    spray = dataclasses.replace(base.spray, law=SATURATED, law_params=f"limit: {limit!r}")
+    spray = dataclasses.replace(base.spray, law=SATURATED, law_params=f"limit={limit!r}")
     return dataclasses.replace(base, spray=spray)

@@ -11,7 +11,7 @@ from fodiff_bringup.launch import run_in_process, run_processes
 from fodiff_core import driver
 from fodiff_core.scenario import Scenario
 from fodiff_testing.examples import import_examples, saturated
-from fodiff_testing.processes import NODE_PROCESSES
+from fodiff_testing.processes import NODE_PROCESSES, STATIC_YAML, run_script
 from fodiff_testing.runs import assert_identical, short
 
 pytestmark = pytest.mark.ros
@@ -61,3 +61,23 @@ def test_a_closed_form_path_gives_the_headless_numbers_over_dds(path: str) -> No
     outcome = run_in_process(scenario, wall_timeout=120.0, intra_process=False)
     assert outcome.complete, outcome.failures
     assert_identical(outcome.result, reference)
+
+
+@pytest.mark.parametrize(
+    ("script", "parameter", "named"),
+    [
+        ("run_actuator.py", "spray.law:=no_such_module_xyz:Law", "spray.law = 'no_such_module_xyz"),
+        ("run_field.py", "motion.law:=fopii", "motion.law = 'fopii' is neither a built-in law"),
+        ("run_actuator.py", "spray.law_params:=limit=1", "spray.law_params = 'limit=1.0'"),
+        ("run_coordinator.py", "motion.path:=circle", "motion.path = 'circle' (motion.circle_cx"),
+    ],
+)
+def test_a_bad_law_or_path_stops_the_node_at_start_naming_the_key(
+    script: str, parameter: str, named: str
+) -> None:
+    args = ["--id", "0"] if script == "run_actuator.py" else []
+    completed = run_script(
+        script, "--params", str(STATIC_YAML), *args, "--ros-args", "-p", parameter, timeout=60.0
+    )
+    assert completed.returncode == 2, completed.stderr
+    assert named in completed.stderr

@@ -179,32 +179,32 @@ def test_a_laws_output_of_the_wrong_shape_is_refused_naming_the_key():
             r"argument: 'rate'",
         ),
         (
-            {"spray.law": f"{USER}:CountingSpray", "spray.law_params": "rate: 1, pace: 2"},
-            r"spray\.law_params = 'rate: 1\.0, pace: 2\.0'.*unexpected keyword argument 'pace'",
+            {"spray.law": f"{USER}:CountingSpray", "spray.law_params": "rate=1, pace=2"},
+            r"spray\.law_params = 'rate=1\.0, pace=2\.0'.*unexpected keyword argument 'pace'",
         ),
         (
-            {"spray.law_params": "limit: 1"},
-            r"spray\.law_params = 'limit: 1\.0': the built-in "
+            {"spray.law_params": "limit=1"},
+            r"spray\.law_params = 'limit=1\.0': the built-in "
             r"spray\.law 'fopi' takes no parameters",
         ),
         (
-            {"motion.law": "p", "motion.law_params": "k: 1"},
+            {"motion.law": "p", "motion.law_params": "k=1"},
             r"motion\.law_params .* the built-in "
             r"motion\.law 'p' takes no parameters",
         ),
         (
             {"spray.law_params": "limit 0.5"},
             r"spray\.law_params = 'limit 0\.5': 'limit 0\.5' is "
-            r"not 'name: number'",
+            r"not 'name=number'",
         ),
-        ({"spray.law_params": "limit: fast"}, r"'limit: fast' is not 'name: number'"),
+        ({"spray.law_params": "limit=fast"}, r"'limit=fast' is not 'name=number'"),
         (
-            {"spray.law_params": "limit: 1, limit: 2"},
+            {"spray.law_params": "limit=1, limit=2"},
             r"spray\.law_params = .*'limit' is given 2 "
             r"times",
         ),
-        ({"spray.law_params": "2x: 1"}, r"'2x' is not a parameter name"),
-        ({"spray.law_params": "limit: inf"}, r"limit = inf is not finite"),
+        ({"spray.law_params": "2x=1"}, r"'2x' is not a parameter name"),
+        ({"spray.law_params": "limit=inf"}, r"limit = inf is not finite"),
         ({"spray.law": 3}, r"spray\.law = 3 has type int; expected str"),
     ],
 )
@@ -239,7 +239,7 @@ def test_a_users_law_runs_headless_and_moves_the_numbers():
     base = short("static")
     user = dataclasses.replace(
         base,
-        spray=dataclasses.replace(base.spray, law=f"{USER}:CountingSpray", law_params="rate: 0.2"),
+        spray=dataclasses.replace(base.spray, law=f"{USER}:CountingSpray", law_params="rate=0.2"),
     )
     result = driver.run(user)
     on = base.control_start_step

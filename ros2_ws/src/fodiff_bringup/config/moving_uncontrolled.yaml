@@ -70,14 +70,14 @@
       line_vx: 0.0  # line path: velocity x from robots.initial_positions, length/s
       line_vy: 0.0  # line path: velocity y from robots.initial_positions, length/s
       law: "fopi"  # motion law: fopi (eq. 20), pi (beta = 1), p (h_i = 0), or a class 'module.path:ClassName' importable from PYTHONPATH (docs/core_api.md)
-      law_params: ""  # the motion law class's own parameters, 'name: number, ...'; built-ins: none
+      law_params: ""  # the motion law class's own parameters, 'name=number, ...'; built-ins: none
     spray:
       hpr: 10.0  # proportional spray gain h_pr (eq. 26), 1/s
       hir: 10.0  # integral spray gain h_ir (eq. 26), 1/s^(1+gamma)
       gamma: 0.5  # order of the spray integral (eq. 26), 1
       capacity: 0.0  # neutraliser each robot carries, amount; 0 = unlimited
       law: "fopi"  # spray law: fopi (eq. 26), pi (gamma = 1), p (h_ir = 0), or a class 'module.path:ClassName' importable from PYTHONPATH (docs/core_api.md)
-      law_params: ""  # the spray law class's own parameters, 'name: number, ...'; built-ins: none
+      law_params: ""  # the spray law class's own parameters, 'name=number, ...'; built-ins: none
     coverage:
       sensing_radius: 0.25  # sensing radius r_i of the spray law's mean (section 4.5), length
     sensing:

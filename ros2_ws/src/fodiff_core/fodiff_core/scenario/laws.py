@@ -80,23 +80,22 @@ def check_law_params(law: Any, value: Any) -> tuple[tuple[str, float], ...]:
 
 
 def parse_law_params(key: str, text: str) -> tuple[tuple[str, float], ...]:
-    """The pairs of ``text``, ``'name: value, name: value'`` (numbers; empty: none).
+    """The pairs of ``text``, ``'name=value, name=value'`` (numbers; empty: none).
 
     Raises:
-        ParameterError: naming ``key``: an item not ``name: value``, a name that is not a
+        ParameterError: naming ``key``: an item not ``name=value``, a name that is not a
             Python identifier, a value that is not a finite number, a name given twice.
     """
     pairs: list[tuple[str, Any]] = []
     for item in filter(None, (part.strip() for part in text.split(","))):
-        name, colon, value = item.partition(":")
+        name, equals, value = item.partition("=")
         try:
             number = float(value)
         except ValueError:
             number = None
-        if not colon or number is None:
+        if not equals or number is None:
             raise ParameterError(
-                f"{key} = {text!r}: {item!r} is not 'name: number'; write e.g. 'limit: 0.5, "
-                "gain: 2.0'"
+                f"{key} = {text!r}: {item!r} is not 'name=number'; write e.g. 'limit=0.5, gain=2.0'"
             )
         pairs.append((name.strip(), number))
     try:
@@ -158,7 +157,7 @@ def check_law(kind: LawKind, name: str, params: tuple[tuple[str, float], ...]) -
     Raises:
         ParameterError: naming ``<section>.law`` or ``<section>.law_params``, and why.
     """
-    given = ", ".join(f"{key}: {value!r}" for key, value in params)
+    given = ", ".join(f"{key}={value!r}" for key, value in params)
     if name in kind.built_ins:
         if params:
             raise ParameterError(

@@ -252,7 +252,7 @@ class MotionSettings:
         "'module.path:ClassName' importable from PYTHONPATH (docs/core_api.md)",
     )
     law_params: str = setting(
-        "", "str", "the motion law class's own parameters, 'name: number, ...'; built-ins: none"
+        "", "str", "the motion law class's own parameters, 'name=number, ...'; built-ins: none"
     )
 
     def __post_init__(self) -> None:
@@ -279,7 +279,7 @@ class SpraySettings:
         "'module.path:ClassName' importable from PYTHONPATH (docs/core_api.md)",
     )
     law_params: str = setting(
-        "", "str", "the spray law class's own parameters, 'name: number, ...'; built-ins: none"
+        "", "str", "the spray law class's own parameters, 'name=number, ...'; built-ins: none"
     )
 
     def __post_init__(self) -> None:
