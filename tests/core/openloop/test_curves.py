@@ -1,5 +1,5 @@
 """Open-loop paths of eq. (29)'s form (motion.path = circle | line): the path, its keys, and
-what it does."""
+what it does; every open-loop path followed in the driver."""
 
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ from fodiff_core.scenario import Scenario, robot_path
 from fodiff_testing.runs import short
 
 
-def _along(path: str, **keys: float) -> Scenario:
+def _along(path: str, **keys: float | str) -> Scenario:
     base = short("static")
     motion = dataclasses.replace(base.motion, path=path, **keys)  # type: ignore[arg-type]
     return dataclasses.replace(base, motion=motion)
@@ -56,15 +56,16 @@ def test_a_line_starts_at_the_initial_position_and_keeps_its_velocity():
     assert path.velocity(0.3) == (0.1, -0.05)
 
 
-@pytest.mark.parametrize("path", ["circle", "line"])
+@pytest.mark.parametrize("path", ["waypoints", "circle", "line"])
 def test_the_robots_follow_the_path_and_still_spray_closed_loop(path: str):
-    keys = {
+    keys = {  # waypoints: every robot parked around the source by t = 0.9 s
+        "waypoints": dict(waypoints="0.9, 0.78, 0.18, 0.78, 0.22, 0.82, 0.18, 0.82, 0.22"),
         "circle": dict(circle_cx=0.5, circle_cy=0.5, circle_radius=0.2, circle_period=2.0),
         "line": dict(line_vx=0.1, line_vy=-0.1),
     }[path]
     result = driver.run(_along(path, **keys))
     dt = result.scenario.field.dt
-    for k in (0, 100, 250, 350):
+    for k in (0, 100, 225, 250, 350):
         for robot in range(4):
             expected = robot_path(result.scenario, robot).position(k * dt)
             assert tuple(result.positions[k, robot]) == expected

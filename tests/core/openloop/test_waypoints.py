@@ -2,7 +2,6 @@
 
 import dataclasses
 
-import numpy as np
 import pytest
 from fodiff_core import driver
 from fodiff_core.errors import ParameterError
@@ -38,17 +37,6 @@ def test_the_path_is_linear_between_waypoints_and_holds_after_the_last():
 
 def test_no_path_under_cvt_motion():
     assert robot_path(Scenario(), 0) is None
-
-
-def test_the_robots_follow_the_path_and_still_spray_closed_loop():
-    result = driver.run(_along(ON_SOURCE))
-    dt = result.scenario.field.dt
-    for k in (0, 100, 225, 350):
-        for robot in range(4):
-            expected = robot_path(result.scenario, robot).position(k * dt)
-            assert tuple(result.positions[k, robot]) == expected
-    assert np.all(result.spray_rates[:250] == 0)  # the spray law waits for t_on
-    assert np.all(result.spray_rates[251:] < 0)
 
 
 def test_a_path_parking_the_robots_on_the_source_beats_one_parking_them_in_a_corner():
