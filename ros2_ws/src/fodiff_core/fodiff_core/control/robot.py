@@ -22,8 +22,9 @@ from numpy.typing import ArrayLike
 
 from fodiff_core.control.checks import check_point
 from fodiff_core.control.dynamics import Dynamics, integrate
-from fodiff_core.control.motion import MotionGains, MotionLaw
-from fodiff_core.control.spray import SprayGains, SprayLaw
+from fodiff_core.control.laws import motion_law, spray_law
+from fodiff_core.control.motion import MotionGains
+from fodiff_core.control.spray import SprayGains
 from fodiff_core.errors import ParameterError, StepOrderError, check_finite_array, check_real
 
 # A time within this fraction of dt of a step time is that step (k * dt rounding).
@@ -86,12 +87,6 @@ def _rows(name: str, value: ArrayLike, shape: tuple[int, ...]) -> np.ndarray:
     return array
 
 
-def laws(params: RobotParams, dt: float, robots: int) -> tuple[MotionLaw, SprayLaw]:
-    """The motion and spray laws of ``robots`` robots of ``params`` (the one place a batch
-    builds its laws)."""
-    return MotionLaw(params.motion, dt, robots), SprayLaw(params.spray, dt, robots)
-
-
 class RobotBatch:
     """The states of ``robots`` robots of the same parameters and their controllers."""
 
@@ -127,7 +122,8 @@ class RobotBatch:
                 f"allowed range [0.0, h_vel = {params.dynamics.h_vel!r}]"
             )
         self.robots = robots
-        self._motion, self._spray = laws(params, self.dt, robots)
+        self._motion = motion_law(params.motion, self.dt, robots)  # motion.law
+        self._spray = spray_law(params.spray, self.dt, robots)  # spray.law
         # Looked up once: command() runs every step.
         self._order = params.dynamics.law
         self._hv = params.motion.hv

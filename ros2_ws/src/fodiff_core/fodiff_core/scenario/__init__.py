@@ -1,5 +1,14 @@
 """Scenarios: the typed description of a run, its parameter table, presets and YAML files."""
 
+from fodiff_core.scenario.laws import (
+    BUILT_IN_LAWS,
+    MOTION_KIND,
+    SPRAY_KIND,
+    LawKind,
+    check_law,
+    law_class,
+    parse_law_params,
+)
 from fodiff_core.scenario.model import (
     BoundarySettings,
     ControlSettings,
@@ -15,9 +24,9 @@ from fodiff_core.scenario.model import (
     WallSettings,
     parameter_specs,
     steps_in,
-    waypoint_rows,
 )
 from fodiff_core.scenario.params import ParamSpec, ParamType, ParamValue
+from fodiff_core.scenario.paths import PATHS, check_paths, robot_path, waypoint_rows
 from fodiff_core.scenario.presets import PRESETS, preset, swarm, with_run_options
 from fodiff_core.scenario.yaml_io import (
     export_presets,
@@ -27,11 +36,16 @@ from fodiff_core.scenario.yaml_io import (
 )
 
 __all__ = [
+    "BUILT_IN_LAWS",
+    "MOTION_KIND",
+    "PATHS",
     "PRESETS",
+    "SPRAY_KIND",
     "BoundarySettings",
     "ControlSettings",
     "CoverageSettings",
     "FieldSettings",
+    "LawKind",
     "MotionSettings",
     "ParamSpec",
     "ParamType",
@@ -43,11 +57,16 @@ __all__ = [
     "SourceSettings",
     "SpraySettings",
     "WallSettings",
+    "check_law",
+    "check_paths",
     "export_presets",
     "flat_parameters",
+    "law_class",
     "load_scenario",
     "parameter_specs",
+    "parse_law_params",
     "preset",
+    "robot_path",
     "scenario_yaml",
     "steps_in",
     "swarm",

@@ -23,7 +23,15 @@ from fodiff_core.pde import (
     StaticPath,
     Wall,
 )
-from fodiff_core.scenario import FieldSettings, Scenario, SourceSettings, WallSettings
+from fodiff_core.scenario import (
+    MOTION_KIND,
+    SPRAY_KIND,
+    FieldSettings,
+    Scenario,
+    SourceSettings,
+    WallSettings,
+    parse_law_params,
+)
 
 HISTORIES: Mapping[str, Callable[[FieldSettings], HistoryMode]] = MappingProxyType(
     {
@@ -157,6 +165,8 @@ def robot_params(scenario: Scenario) -> RobotParams:
             form=motion.form,
             method=method,
             history=history,
+            law=motion.law,
+            law_params=parse_law_params(MOTION_KIND.params_key, motion.law_params),
         ),
         spray=SprayGains(
             hpr=spray.hpr,
@@ -165,6 +175,8 @@ def robot_params(scenario: Scenario) -> RobotParams:
             capacity=_unlimited_if_zero(spray.capacity),
             method=method,
             history=history,
+            law=spray.law,
+            law_params=parse_law_params(SPRAY_KIND.params_key, spray.law_params),
         ),
         dynamics=Dynamics(
             order=motion.order,
