@@ -8,8 +8,6 @@ changed) and re-execute the script under ``scripts/env.sh``. ``--help`` works ei
 from __future__ import annotations
 
 import os
-import shlex
-import subprocess
 import sys
 from pathlib import Path
 
@@ -27,6 +25,9 @@ def ensure_environment() -> None:
     """Re-execute the calling script inside the set-up environment unless already there."""
     if _inside_environment():
         return
+    import shlex  # noqa: PLC0415 (only to re-execute: the run inside needs neither)
+    import subprocess  # noqa: PLC0415
+
     if subprocess.run(["bash", str(ROOT / "scripts" / "setup.sh")], check=False).returncode:
         sys.exit("fodiff set-up failed; see the message above")
     script = Path(sys.argv[0]).resolve()

@@ -33,6 +33,10 @@ else
   unset COLCON_CURRENT_PREFIX
   export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
   export RMW_IMPLEMENTATION="${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
+  # One BLAS thread per process: the matrices of a step are small, and the graph runs
+  # several processes on few cores, where OpenBLAS's idle threads spin against the work
+  # (the same numbers, bit for bit; docs/design-notes.md, "Core speed").
+  export OPENBLAS_NUM_THREADS="${OPENBLAS_NUM_THREADS:-1}"
   export FODIFF_ROOT="$_fodiff_root"
 fi
 [ -n "$_fodiff_nounset" ] && set -u

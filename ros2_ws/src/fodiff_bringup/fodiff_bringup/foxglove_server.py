@@ -20,7 +20,6 @@ from dataclasses import dataclass
 
 import foxglove
 from fodiff_ros.graph import graph_topics
-from fodiff_ros.wire import fodiff_typestore
 from foxglove import Channel, Context, Schema
 from foxglove.websocket import (
     Capability,
@@ -55,6 +54,8 @@ class ServeError(Exception):
 
 def message_definition(type_name: str) -> str:
     """The ``ros2msg`` definition of ``type_name`` with its nested types, as a bag holds it."""
+    from fodiff_ros.wire import fodiff_typestore  # noqa: PLC0415 (rosbags: not for headless runs)
+
     definition, _ = fodiff_typestore().generate_msgdef(type_name, ros_version=2)
     return definition
 

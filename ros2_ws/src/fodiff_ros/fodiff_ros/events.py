@@ -11,14 +11,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from enum import IntEnum
+from typing import TYPE_CHECKING
 
 from fodiff_ros.errors import MessageError
 from fodiff_ros.graph import FIELD_NODE
-from fodiff_ros.wire import Message, rosbags_class
 
-_RUN_EVENT = rosbags_class("fodiff_msgs/msg/RunEvent")
-_HEADER = rosbags_class("std_msgs/msg/Header")
-_TIME = rosbags_class("builtin_interfaces/msg/Time")
+if TYPE_CHECKING:
+    from fodiff_ros.wire import Message
+
 NO_ROBOT = -1
 
 
@@ -53,9 +53,12 @@ class RunEventData:
 
 def run_event_msg(event: RunEventData, dt_ns: int) -> Message:
     """The RunEvent message of ``event``, stamped with its step's simulated time."""
+    from fodiff_ros.wire import rosbags_class  # noqa: PLC0415 (rosbags: not for headless runs)
+
     sec, nanosec = divmod(event.step * dt_ns, 1_000_000_000)
-    return _RUN_EVENT(
-        header=_HEADER(stamp=_TIME(sec=sec, nanosec=nanosec), frame_id="map"),
+    stamp = rosbags_class("builtin_interfaces/msg/Time")(sec=sec, nanosec=nanosec)
+    return rosbags_class("fodiff_msgs/msg/RunEvent")(
+        header=rosbags_class("std_msgs/msg/Header")(stamp=stamp, frame_id="map"),
         kind=int(event.kind),
         node=event.node,
         robot_id=event.robot_id,

@@ -12,8 +12,6 @@ import math
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from fodiff_core.errors import ParameterError
 from fodiff_core.scenario.model import Scenario, parameter_specs
 from fodiff_core.scenario.params import ParamValue
@@ -32,6 +30,8 @@ def load_scenario(source: str | Path) -> Scenario:
     """
     if isinstance(source, str) and source in PRESETS:
         return preset(source)
+    import yaml  # noqa: PLC0415 (slow import; presets need none)
+
     path = Path(source)
     if path.is_dir():
         raise ParameterError(f"{path} is a folder, not a parameter file")

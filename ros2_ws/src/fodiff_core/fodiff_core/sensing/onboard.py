@@ -13,7 +13,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-from scipy.interpolate import RegularGridInterpolator
 
 from fodiff_core.pde import Grid
 from fodiff_core.scenario import Scenario
@@ -51,6 +50,8 @@ class OnboardSensor:
             readings: phi at the interior nodes, flat row-major.
             robots: ``(m, 2)`` positions.
         """
+        from scipy.interpolate import RegularGridInterpolator  # noqa: PLC0415 (slow import)
+
         x, y = self.grid.x()[1:-1], self.grid.y()[1:-1]
         values = np.asarray(readings, dtype=np.float64).reshape(y.size, x.size)
         where = np.asarray(robots, dtype=np.float64)
