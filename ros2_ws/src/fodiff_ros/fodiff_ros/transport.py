@@ -44,6 +44,7 @@ class TransportNode(Node):
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.pins = WriterPins(self)  # the writers of the robots' topics (over DDS)
         self._takes: dict[str, Callable[[bytes], None]] = {}  # topic -> its DDS message path
+        self._topic_names: dict[Publisher[Any], str] = {}
 
     def destroy_node(self) -> None:
         """Destroy the node and the hidden node of its pinned topics."""
@@ -66,26 +67,34 @@ class TransportNode(Node):
             self._publish(publisher, build())
         else:
             self.publish_watched(publisher, build)
-            self.bus.post(publisher.topic_name, snapshot)
+            self.bus.post(self.topic_of(publisher), snapshot)
 
     def publish_watched(self, publisher: Publisher[Any], build: Callable[[], Any]) -> None:
         """Publish ``build()`` if some subscriber is matched (a cheap check); show it to the
         bus's viewer if that wants it."""
         subscribed = publisher.get_subscription_count() > 0
         viewer = None if self.bus is None else self.bus.viewer
-        shown = viewer is not None and viewer.wants_message(publisher.topic_name)
+        shown = viewer is not None and viewer.wants_message(self.topic_of(publisher))
         if not (subscribed or shown):
             return
         message = build()
         if subscribed:
             self._publish(publisher, message)
         if viewer is not None and shown:
-            viewer.show(publisher.topic_name, message)
+            viewer.show(self.topic_of(publisher), message)
 
     def _publish(self, publisher: Publisher[Any], message: Any) -> None:
         # rosbags' message objects (the lockstep messages) go out as CDR bytes
         publisher.publish(message if isinstance(message, publisher.msg_type) else encode(message))
-        self.sent[publisher.topic_name] += 1
+        self.sent[self.topic_of(publisher)] += 1
+
+    def topic_of(self, publisher: Publisher[Any]) -> str:
+        """The resolved topic of ``publisher``, asked once (rclpy's ``topic_name`` asks rcl
+        on every read, which costs more than the bus's delivery)."""
+        name = self._topic_names.get(publisher)
+        if name is None:
+            name = self._topic_names[publisher] = publisher.topic_name
+        return name
 
     def listen(
         self,
