@@ -12,8 +12,8 @@ ratios, not the absolute numbers). For the ROS layouts the stepping time runs fr
 monitor's receipt of FieldState(0) to that of FieldState(n), so process start and discovery
 are left out (they are printed apart); the headless driver's time is its whole ``run``.
 
-Targets (speed issue): all nodes in one process at least 2x real time (stepping under 3 s for
-the 6 s scenario), one process per node at least real time (under 6 s).
+Targets (issue 13): all nodes in one process at least 8x real time (stepping within 0.75 s
+for the 6 s scenario), one process per node at least 1.5x real time (within 4 s).
 
 Run from the repository root, inside the environment (``source scripts/env.sh``):
     python benchmarks/bench_system.py [--repeat N] [--scenario static]
@@ -37,8 +37,8 @@ from fodiff_core.scenario import Scenario, preset
 from fodiff_core.system import FieldSnapshot
 from fodiff_ros.tuning import DEFAULT, NONE, PINNING_ENV, SCHEDULING_ENV
 
-ONE_PROCESS_TARGET = 2.0  # real-time factor
-PROCESSES_TARGET = 1.0
+ONE_PROCESS_TARGET = 8.0  # real-time factor
+PROCESSES_TARGET = 1.5
 
 
 @dataclass(frozen=True)
