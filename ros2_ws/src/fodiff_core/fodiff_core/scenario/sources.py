@@ -15,8 +15,6 @@ import dataclasses
 import difflib
 from typing import Any
 
-import yaml
-
 from fodiff_core.errors import ParameterError
 from fodiff_core.scenario.params import ParamSpec, walk
 
@@ -36,6 +34,8 @@ def extra_source_items(text: str, base: Any) -> tuple[dict[str, Any], ...]:
     """
     if not text.strip():
         return ()
+    import yaml  # noqa: PLC0415 (slow import; a scenario without extra sources needs none)
+
     try:
         document = yaml.safe_load(text)
     except yaml.YAMLError as err:
