@@ -1,13 +1,13 @@
 """Array kernels of the discrete CVT: nearest-robot labels, masses, centroids, disc means.
 
-The kernels take validated float64 arrays and do no checks; ``SensorLayout`` and ``lloyd``
-validate once and call them. Every sum is a ``np.bincount`` (a sequential loop over the
-points in their given order), so equal inputs give bit-identical outputs.
+The kernels take validated float64 arrays and do no checks; ``SensorLayout``, ``lloyd`` and
+the coordinator validate once and call them. Every sum is a ``np.bincount`` (a sequential
+loop over the points in their given order), so equal inputs give bit-identical outputs.
 """
 
 from __future__ import annotations
 
-from typing import cast
+from typing import NamedTuple, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -29,43 +29,87 @@ def nearest(distance2: FloatArray) -> tuple[IntArray, FloatArray]:
     on the bisector of robots ``i < j`` belongs to ``V_i``, the closure of eq. (11)'s open
     cell.
     """
+    n, m = distance2.shape
     labels = cast(IntArray, np.argmin(distance2, axis=1))
-    return labels, distance2[np.arange(distance2.shape[0]), labels]
+    # distance2[p, labels[p]] as one flat ``take``: a third of the cost of fancy indexing
+    return labels, distance2.reshape(-1).take(labels + np.arange(0, n * m, m))
 
 
-def mass_and_centroid(
-    weights: FloatArray, x: FloatArray, y: FloatArray, labels: IntArray, robots: FloatArray
-) -> tuple[FloatArray, FloatArray]:
-    """Cell masses (eq. 12) and centroids (eq. 13) of the point ``weights`` (density * area).
+def weights(density: FloatArray, area: FloatArray) -> FloatArray:
+    """CVT weights ``max(phi, 0) * area`` per point (section 3.2: rho = max(phi, 0))."""
+    return np.maximum(density, 0.0) * area
+
+
+def masses(weights: FloatArray, labels: IntArray, m: int) -> FloatArray:
+    """Cell masses (eq. 12): the sum of the point ``weights`` (density * area) per cell."""
+    return _sum_by(labels, weights, m)
+
+
+def centroids(
+    weights: FloatArray,
+    x: FloatArray,
+    y: FloatArray,
+    labels: IntArray,
+    robots: FloatArray,
+    *,
+    mass: FloatArray,
+) -> FloatArray:
+    """Cell centroids (eq. 13) of the point ``weights``, given the cells' ``mass`` (eq. 12).
 
     A cell of zero mass (no point, or zero density on all of them) keeps its robot's
     position as its centroid, so Lloyd's method and the motion law leave that robot still.
     """
     m = robots.shape[0]
-    mass = _sum_by(labels, weights, m)  # eq. (12)
     first = _sum_by(labels, weights * x, m)  # eq. (13), numerators
     second = _sum_by(labels, weights * y, m)
     centroid = robots.copy()
     massive = (mass > 0.0)[:, np.newaxis]
     np.divide(np.column_stack((first, second)), mass[:, np.newaxis], out=centroid, where=massive)
-    return mass, centroid
+    return centroid
 
 
-def disc_means(
-    values: FloatArray, labels: IntArray, distance2: FloatArray, radius2: FloatArray
-) -> FloatArray:
-    """Mean of ``values`` over the points of each cell strictly inside its robot's disc.
+def mass_and_centroid(
+    weights: FloatArray, x: FloatArray, y: FloatArray, labels: IntArray, robots: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """Cell masses (eq. 12) and centroids (eq. 13): ``masses``, then ``centroids``."""
+    mass = masses(weights, labels, robots.shape[0])
+    return mass, centroids(weights, x, y, labels, robots, mass=mass)
 
-    Section 4.5: phi-bar_i averages over V_i ∩ C_i with C_i = {|l - l_i| < r_i}; ``radius2``
-    holds r_i^2 per robot and ``distance2`` each point's squared distance to its own robot.
-    The mean is 0 for a cell whose set holds no point.
+
+class Discs(NamedTuple):
+    """The points of each cell strictly inside its robot's sensing disc (section 4.5).
+
+    Attributes:
+        keys: ``(n,)`` each point's cell ``i`` if it lies in ``C_i``, else ``m`` (no disc).
+        divisors: Points in each cell's disc, 1 for a cell with none (whose sum is 0, so
+            its mean is 0); Python floats, as the means are divided in Python.
     """
-    m = radius2.shape[0]
-    inside = distance2 < radius2[labels]
-    owners = labels[inside]
-    count = np.bincount(owners, minlength=m)
-    total = _sum_by(owners, values[inside], m)
-    return np.divide(total, count, out=np.zeros(m), where=count > 0)
+
+    keys: IntArray
+    divisors: list[float]
+
+
+def discs(labels: IntArray, inside: npt.NDArray[np.bool_], m: int) -> Discs:
+    """The points of each cell ``V_i`` inside its disc ``C_i``, from the points ``inside``.
+
+    ``inside`` marks the points strictly within the sensing radius r_i of their own robot
+    (``|l - l_i| < r_i``). The sets depend on the robots only, not on phi: a partition
+    makes them once.
+    """
+    keys = cast(IntArray, np.where(inside, labels, m))
+    counts = np.bincount(keys, minlength=m + 1).tolist()
+    return Discs(keys=keys, divisors=[float(max(count, 1)) for count in counts[:m]])
+
+
+def disc_means(values: FloatArray, sets: Discs) -> list[float]:
+    """Mean of ``values`` over each cell's points of ``sets`` (phi-bar of section 4.5).
+
+    One ``bincount`` adds each disc's points in points order (the points in no disc go to
+    an extra bin, unread); the ``m`` divisions are Python floats, bit for bit numpy's.
+    The mean of an empty set is 0.
+    """
+    totals = _sum_by(sets.keys, values, len(sets.divisors) + 1).tolist()
+    return [total / divisor for total, divisor in zip(totals, sets.divisors, strict=False)]
 
 
 def cost(weights: FloatArray, distance2: FloatArray) -> float:

@@ -15,6 +15,7 @@ diagram of the original platform). Conventions the paper leaves open:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -32,16 +33,33 @@ def _frozen(array: FloatArray) -> FloatArray:
     return array
 
 
-def _axes(x: FloatArray, y: FloatArray) -> tuple[FloatArray, FloatArray] | None:
-    """The grid axes (abscissae, ordinates) if the points are their row-major product."""
+class _Grid(NamedTuple):
+    """A grid of points, laid out for ``SensorLayout.distance2``.
+
+    Attributes:
+        lines: ``(2, L, 1)`` the grid's abscissae (row 0) and ordinates (row 1), each padded
+            to the longer of the two with zeros (``L`` lines, the padding never read).
+        lines_of: ``(2, n)`` each point's column and row as indices into ``lines``' first two
+            axes flattened (column ``c``: ``c``; row ``r``: ``L + r``).
+    """
+
+    lines: FloatArray
+    lines_of: IntArray
+
+
+def _grid(x: FloatArray, y: FloatArray) -> _Grid | None:
+    """The points as a grid, if they are the row-major product of their distinct x and y."""
     columns, rows = np.unique(x), np.unique(y)
     if columns.size * rows.size != x.size:
         return None
-    if np.array_equal(x, np.tile(columns, rows.size)) and np.array_equal(
-        y, np.repeat(rows, columns.size)
-    ):
-        return _frozen(columns), _frozen(rows)
-    return None
+    column = np.tile(np.arange(columns.size), rows.size)
+    row = np.repeat(np.arange(rows.size), columns.size)
+    if not (np.array_equal(x, columns[column]) and np.array_equal(y, rows[row])):
+        return None
+    length = max(columns.size, rows.size)
+    lines = np.zeros((2, length, 1))
+    lines[0, : columns.size, 0], lines[1, : rows.size, 0] = columns, rows
+    return _Grid(lines=lines, lines_of=np.stack((column, length + row)))
 
 
 @dataclass(frozen=True, eq=False)
@@ -98,7 +116,7 @@ class SensorLayout:
         area: Area each sensor stands for: a scalar (uniform grid) or ``(n,)`` weights >= 0.
     """
 
-    __slots__ = ("_area", "_axes", "_points", "_x", "_y")
+    __slots__ = ("_area", "_grid", "_points", "_x", "_y")
 
     def __init__(self, points: npt.ArrayLike, area: npt.ArrayLike) -> None:
         positions = as_positions("points", points, in_square=True)
@@ -106,7 +124,7 @@ class SensorLayout:
         self._x = _frozen(np.ascontiguousarray(positions[:, 0]))
         self._y = _frozen(np.ascontiguousarray(positions[:, 1]))
         self._area = _frozen(as_nonnegative("area", area, positions.shape[0]).copy())
-        self._axes = _axes(self._x, self._y)
+        self._grid = _grid(self._x, self._y)
 
     @property
     def points(self) -> FloatArray:
@@ -133,17 +151,20 @@ class SensorLayout:
 
         All robots at once, a sensor's distances contiguous (``argmin`` along a strided axis
         is several times slower). On a grid of sensors (the field's) the squares are taken
-        per grid line and added per sensor: the same floats with a third of the work.
+        once per grid line and gathered per sensor (``take``, rows of ``m`` contiguous floats)
+        for the one addition: the same floats in a few calls, where a broadcast sum would
+        run an inner loop only ``m`` long for every sensor.
         """
-        if self._axes is None:
+        if self._grid is None:
             dx = self._x[:, np.newaxis] - robots[:, 0]
             dy = self._y[:, np.newaxis] - robots[:, 1]
             return dx * dx + dy * dy
-        columns, rows = self._axes
-        dx = columns[:, np.newaxis] - robots[:, 0]
-        dy = rows[:, np.newaxis] - robots[:, 1]
-        d2 = (dx * dx)[np.newaxis, :, :] + (dy * dy)[:, np.newaxis, :]
-        return d2.reshape(self._x.shape[0], robots.shape[0])
+        grid = self._grid
+        offsets = grid.lines - robots.T[:, np.newaxis, :]  # (2, L, m): dx per column, dy per row
+        offsets *= offsets
+        # (2, n, m): each sensor's dx^2 and dy^2
+        squares = offsets.reshape(-1, robots.shape[0]).take(grid.lines_of, axis=0)
+        return cast(FloatArray, np.add(squares[0], squares[1]))
 
     def partition(self, robots: npt.ArrayLike) -> IntArray:
         """Index of the nearest robot per sensor (eq. 11), ties to the lowest index."""
@@ -151,14 +172,20 @@ class SensorLayout:
 
     def weights(self, density: npt.ArrayLike) -> FloatArray:
         """CVT weights ``max(phi, 0) * area`` per sensor (``density`` in points order)."""
-        phi = as_values("density", density, self._x.shape[0])
-        return np.maximum(phi, 0.0) * self._area
+        return cells.weights(as_values("density", density, self._x.shape[0]), self._area)
 
     def assign(self, robots: npt.ArrayLike) -> Assignment:
         """Each sensor's nearest robot (eq. 11): what ``stats`` needs besides the density."""
-        positions = as_positions("robots", robots)
-        labels, distance2 = cells.nearest(self.distance2(positions))
-        return Assignment(robots=positions, labels=labels, distance2=distance2)
+        return self.assign_valid(as_positions("robots", robots))
+
+    def assign_valid(self, robots: FloatArray) -> Assignment:
+        """``assign`` of robots already valid: a finite ``(m, 2)`` float64 array, m >= 1.
+
+        For a caller that validated the positions at its boundary (the coordinator's
+        messages, the robots' own dynamics) and assigns every step; nothing is checked.
+        """
+        labels, distance2 = cells.nearest(self.distance2(robots))
+        return Assignment(robots=robots, labels=labels, distance2=distance2)
 
     def stats(
         self, density: npt.ArrayLike, assignment: Assignment, sensing_radius: npt.ArrayLike
@@ -175,10 +202,11 @@ class SensorLayout:
         positions = assignment.robots
         radius = as_nonnegative("sensing_radius", sensing_radius, positions.shape[0])
         labels = assignment.labels
-        weights = np.maximum(phi, 0.0) * self._area
+        weights = cells.weights(phi, self._area)
         mass, centroid = cells.mass_and_centroid(weights, self._x, self._y, labels, positions)
-        mean = cells.disc_means(phi, labels, assignment.distance2, radius * radius)
-        return CellStats(mass=mass, centroid=centroid, mean=mean)
+        inside = assignment.distance2 < (radius * radius)[labels]
+        mean = cells.disc_means(phi, cells.discs(labels, inside, positions.shape[0]))
+        return CellStats(mass=mass, centroid=centroid, mean=np.array(mean))
 
     def cell_stats(
         self, density: npt.ArrayLike, robots: npt.ArrayLike, sensing_radius: npt.ArrayLike

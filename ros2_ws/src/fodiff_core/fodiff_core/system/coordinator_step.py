@@ -5,12 +5,13 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import partial
+from itertools import count, repeat
 
 import numpy as np
 import numpy.typing as npt
 
-from fodiff_core.coverage import Assignment, SensorLayout, cell_polygons
-from fodiff_core.errors import StepOrderError
+from fodiff_core.coverage import Assignment, SensorLayout, cell_polygons, cells
+from fodiff_core.errors import ParameterError, StepOrderError
 from fodiff_core.scenario import Scenario
 from fodiff_core.sensing import OnboardSensor, SensorNetwork
 from fodiff_core.system.builders import sensor_area
@@ -26,10 +27,14 @@ from fodiff_core.system.snapshots import (
 class Partition:
     """Step k's cells of the live robots (eq. 11), before phi at ``t_k`` is known.
 
+    Everything here depends on the robots' positions only; a step whose robots stand where
+    they stood at the step before shares that step's arrays and polygons.
+
     Attributes:
         step: k.
         ids: The live robots' ids, increasing.
         assignment: Each sensor's nearest robot; ``assignment.robots`` in ``ids`` order.
+        discs: The sensors of each cell within its robot's sensing disc (section 4.5).
         polygons: Each robot's cell clipped to the unit square, in ``ids`` order, made
             when first read.
     """
@@ -37,6 +42,7 @@ class Partition:
     step: int
     ids: tuple[int, ...]
     assignment: Assignment
+    discs: cells.Discs
     polygons: CellPolygons
 
 
@@ -47,6 +53,10 @@ class CoordinatorStep:
     control on, ``t_k >= t_on`` and k a multiple of ``cvt_period / dt``) and held in
     between; until its first refresh a robot's centroid is its own position (no pull).
     Masses (eq. 12) and means (section 4.5) come every step from the positions at ``t_k``.
+
+    Its inputs are checked where they enter (FieldState and ActuatorState messages, the
+    field's and the robots' own steps), so a step checks only their sizes: ``sensors`` must
+    be finite and the positions finite points.
     """
 
     def __init__(self, scenario: Scenario) -> None:
@@ -61,7 +71,11 @@ class CoordinatorStep:
         self._layout = SensorLayout(network.positions(), network.area)
         self._scale = {"nodal": sensor_area(scenario), "density": 1.0}[scenario.control.unit]
         self._onboard = OnboardSensor.of(scenario)
+        radius = scenario.coverage.sensing_radius  # r_i of section 4.5, the same for all
+        self._radius2 = radius * radius
         self._centroids: dict[int, Point] = {}
+        self._held_ids: tuple[int, ...] = ()  # the ids ``_centroids`` was last filtered for
+        self._last: tuple[bytes, Partition] | None = None  # positions and partition of the last
         self._step = 0
 
     @property
@@ -74,7 +88,8 @@ class CoordinatorStep:
 
         It needs no phi: the coordinator node computes it as soon as the robots' states of
         step k are in, while the field still computes phi at ``t_k``, and ``cover`` then
-        only weighs the sensors.
+        only weighs the sensors. Robots at the very positions (bit for bit) of the last
+        partition keep its cells.
 
         Args:
             step: k; must be the step the next ``cover`` is for.
@@ -82,19 +97,31 @@ class CoordinatorStep:
 
         Raises:
             StepOrderError: ``step`` is not the expected step, or no robot is left.
+            ParameterError: a position is not a point (x, y).
         """
         self._check_step(step)
         ids = tuple(sorted(positions))
         if not ids:
             raise StepOrderError(f"step {step}: no live robot to cover the square")
         robots = np.array([positions[robot_id] for robot_id in ids], dtype=np.float64)
-        assignment = self._layout.assign(robots)
-        return Partition(
+        if robots.shape != (len(ids), 2):
+            raise ParameterError(f"positions have shape {robots.shape}; expected ({len(ids)}, 2)")
+        where = robots.tobytes()
+        if self._last is not None and self._last[0] == where and self._last[1].ids == ids:
+            last = self._last[1]
+            return Partition(step, ids, last.assignment, last.discs, last.polygons)
+        assignment = self._layout.assign_valid(robots)
+        inside = assignment.distance2 < self._radius2
+        discs = cells.discs(assignment.labels, inside, len(ids))
+        made = Partition(
             step=step,
             ids=ids,
             assignment=assignment,
-            polygons=CellPolygons(partial(cell_polygons, assignment.robots)),
+            discs=discs,
+            polygons=CellPolygons(partial(cell_polygons, robots)),
         )
+        self._last = (where, made)
+        return made
 
     def cover(self, partition: Partition, sensors: npt.ArrayLike) -> CoverageSnapshot:
         """Report every cell of ``partition`` for phi at ``t_k``; refresh centroids on schedule.
@@ -106,41 +133,49 @@ class CoordinatorStep:
 
         Raises:
             StepOrderError: ``partition`` is for another step than the expected one.
+            ParameterError: ``sensors`` does not hold one value per sensor.
         """
         step = partition.step
         self._check_step(step)
         ids = partition.ids
-        robots = partition.assignment.robots
-        stats = self._layout.stats(
-            sensors, partition.assignment, self.scenario.coverage.sensing_radius
-        )
-        # As Python floats at once (bit-exact): indexing numpy arrays robot by robot cost more
-        # than the statistics, between processes.
-        masses = stats.mass.tolist()
+        layout = self._layout
+        robots, labels = partition.assignment.robots, partition.assignment.labels
+        phi = np.asarray(sensors, dtype=np.float64).reshape(-1)
+        if phi.shape != layout.area.shape:
+            raise ParameterError(f"sensors has {phi.size} values; expected {layout.area.size}")
+        weights = cells.weights(phi, layout.area)
+        mass = cells.masses(weights, labels, len(ids))  # eq. (12)
         # sensing.onboard: each robot's own reading replaces its cell's disc mean.
-        readings = stats.mean if self._onboard is None else self._onboard.read(sensors, robots)
-        means = (readings * self._scale).tolist()
+        if self._onboard is None:
+            readings = cells.disc_means(phi, partition.discs)
+        else:
+            readings = self._onboard.read(phi, robots).tolist()
+        # Python floats (bit-exact): indexing numpy arrays robot by robot cost more than the
+        # statistics, between processes, and m numpy scalars cost more than m floats.
+        masses = mass.tolist()
+        scale = self._scale
+        means = [reading * scale for reading in readings]
         refreshed = self.scenario.is_coverage_step(step)
-        if refreshed:
-            centroids = stats.centroid.tolist()
-            self._centroids = {robot_id: tuple(centroids[n]) for n, robot_id in enumerate(ids)}
-        else:  # forget lost robots; the others hold their centroid, or sit on their position
+        if refreshed:  # eq. (13), on coverage steps only
+            fresh = cells.centroids(weights, layout.x, layout.y, labels, robots, mass=mass)
+            self._centroids = {
+                robot_id: (x, y) for robot_id, (x, y) in zip(ids, fresh.tolist(), strict=True)
+            }
+            self._held_ids = ids
+        elif ids != self._held_ids:  # forget lost robots; the others hold their centroid
             self._centroids = {
                 robot_id: self._centroids[robot_id]
                 for robot_id in ids
                 if robot_id in self._centroids
             }
-        positions = robots.tolist()
-        cells = tuple(
-            CellReport(
-                robot_id=robot_id,
-                centroid=self._centroids.get(robot_id, tuple(positions[n])),
-                mass=masses[n],
-                mean=means[n],
-                polygons=partition.polygons,
-                entry=n,
-            )
-            for n, robot_id in enumerate(ids)
+            self._held_ids = ids
+        held = self._centroids
+        centroids = [
+            held.get(robot_id, (x, y))
+            for robot_id, (x, y) in zip(ids, robots.tolist(), strict=True)
+        ]
+        reports = tuple(
+            map(CellReport, ids, centroids, masses, means, repeat(partition.polygons), count())
         )
         self._step = step + 1
         return CoverageSnapshot(
@@ -148,7 +183,7 @@ class CoordinatorStep:
             t=step * self.scenario.field.dt,
             refreshed=refreshed,
             unit=self.scenario.control.unit,
-            cells=cells,
+            cells=reports,
         )
 
     def update(
