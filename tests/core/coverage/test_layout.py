@@ -204,6 +204,27 @@ def test_cell_stats_are_bit_identical_across_calls_and_entry_points() -> None:
     assert layout.coverage_cost(density, robots) == coverage_cost(points, density, area, robots)
 
 
+@pytest.mark.parametrize(("columns", "rows"), [(29, 29), (7, 12), (12, 7), (1, 5)])
+@pytest.mark.parametrize("count", [1, 4, 64])
+def test_distances_on_a_grid_of_sensors_are_the_plain_formula_bit_for_bit(
+    columns: int, rows: int, count: int
+) -> None:
+    # the grid path (squares per grid line, gathered per sensor) against dx * dx + dy * dy
+    xx, yy = np.meshgrid(
+        np.arange(1, columns + 1) / (columns + 1), np.arange(1, rows + 1) / (rows + 1)
+    )
+    points = np.column_stack([xx.ravel(), yy.ravel()])
+    robots = np.random.default_rng(count).random((count, 2))
+    dx = points[:, 0:1] - robots[:, 0]
+    dy = points[:, 1:2] - robots[:, 1]
+    plain = dx * dx + dy * dy
+    grid = SensorLayout(points, 1.0).distance2(robots)
+    scattered = SensorLayout(points[::-1], 1.0).distance2(robots)[::-1]  # not row-major: plain
+    assert grid.shape == (columns * rows, count)
+    assert np.array_equal(grid, plain)
+    assert np.array_equal(scattered, plain)
+
+
 def test_cell_stats_record_rejects_disagreeing_shapes() -> None:
     with pytest.raises(ParameterError, match=r"CellStats shapes disagree: mass \(2,\)"):
         CellStats(mass=np.zeros(2), centroid=np.zeros((3, 2)), mean=np.zeros(2))

@@ -4,8 +4,8 @@ import dataclasses
 
 import numpy as np
 import pytest
-from fodiff_core.coverage import cell_polygons, cell_stats
-from fodiff_core.errors import StepOrderError
+from fodiff_core.coverage import cell_polygons, cell_stats, cells
+from fodiff_core.errors import ParameterError, StepOrderError
 from fodiff_core.pde import Grid
 from fodiff_core.scenario import PRESETS, Scenario
 from fodiff_core.system import CellPolygons, CoordinatorStep
@@ -188,3 +188,53 @@ def test_cell_polygons_are_equal_by_value_and_made_once():
     assert made == [1, 1]
     assert lazy != CellPolygons.of([np.zeros((0, 2)), np.array([[0.0, 0.0], [1.0, 0.0]])])
     assert lazy != CellPolygons.of([np.zeros((0, 2))])
+
+
+def test_robots_standing_still_share_the_last_partition_and_its_polygons():
+    coordinator = CoordinatorStep(Scenario())
+    still = {i: tuple(p) for i, p in _positions(0).items()}
+    first = coordinator.partition(0, still)
+    coordinator.cover(first, _density(0))
+    second = coordinator.partition(1, dict(still))
+    assert second.step == 1
+    assert second.assignment is first.assignment
+    assert second.discs is first.discs
+    assert second.polygons is first.polygons
+    snapshot = coordinator.cover(second, _density(1))
+    robots = np.array([still[i] for i in range(4)])
+    stats = cell_stats(POINTS, _density(1), AREA, robots, 0.25)
+    assert [cell.mass for cell in snapshot.cells] == stats.mass.tolist()
+    assert [cell.mean for cell in snapshot.cells] == (stats.mean * AREA).tolist()
+    # one robot moved by one ulp: new cells
+    moved = {**still, 3: (np.nextafter(still[3][0], 1.0), still[3][1])}
+    third = coordinator.partition(2, moved)
+    assert third.assignment is not first.assignment
+    assert third.assignment.robots[3, 0] == moved[3][0]
+    # a lost robot: new cells, even where the others stand still
+    del moved[3]
+    assert coordinator.partition(2, moved).ids == (0, 1, 2)
+
+
+def test_centroids_are_weighed_on_coverage_steps_only(monkeypatch):
+    weighed = []
+    real = cells.centroids
+
+    def counted(*args, **kwargs):
+        weighed.append(coordinator.step)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(cells, "centroids", counted)
+    coordinator = CoordinatorStep(Scenario())
+    for k in range(351):
+        coordinator.update(k, _density(k), _positions(k))
+    assert weighed == [250, 300, 350]
+
+
+def test_sensors_or_positions_of_the_wrong_shape_are_refused():
+    coordinator = CoordinatorStep(Scenario())
+    with pytest.raises(ParameterError, match=r"sensors has 840 values; expected 841"):
+        coordinator.update(0, _density(0)[:-1], _positions(0))
+    with pytest.raises(ParameterError, match=r"positions have shape \(4, 3\); expected \(4, 2\)"):
+        coordinator.update(0, _density(0), {i: (0.5, 0.5, 0.0) for i in range(4)})
+    assert coordinator.step == 0  # nothing lost: the step is still to do
+    assert coordinator.update(0, _density(0), _positions(0)).step == 0
