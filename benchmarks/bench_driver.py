@@ -1,4 +1,4 @@
-"""Headless core speed: where a step's time goes, and the targets of issue 13 side by side.
+"""Headless core speed: where a step's time goes, and the targets of issue 13, side by side.
 
 Run (inside the environment, ``source scripts/env.sh``)::
 
@@ -6,25 +6,41 @@ Run (inside the environment, ``source scripts/env.sh``)::
     python benchmarks/bench_driver.py --against /tmp/base   # and a checkout of another commit
     python benchmarks/bench_driver.py --long                # also the 600 s run (a minute or two)
 
-``--against`` runs the same measurements on the packages of another source tree (e.g.
-``git archive b8a9973 | tar -x -C /tmp/base``) in a subprocess, so both columns come from
-one run on the same machine. Times are CPU seconds of the process (``time.process_time``,
-and the children's user + system time for whole processes): on a shared machine they vary
-far less than wall time, which another job's load stretches. Compare the columns, not the
-absolute numbers of two days.
+The parts are timed inside ``fodiff_core.driver.run`` itself: for the run, the step objects'
+methods are wrapped with a clock (``FieldStep.state`` and ``advance``: the field;
+``CoordinatorStep.update``: the coverage; ``ActuatorBatch`` and ``ActuatorStep``'s
+``control`` and ``advance``: the actuators, all robots at once in the batch the driver
+steps), so the numbers are those of the loop the driver runs, whatever it holds. The rest of
+the step (the recorder, the loop, the snapshots' hand-over) is "bookkeeping". The clock
+starts at step 100, after the set-up. The coverage is also timed for 16 and 64 robots
+(``scenario.swarm``, 2 s).
+
+``--against`` measures the packages of another source tree (e.g. ``git worktree add --detach
+/tmp/base main``) the same way; every measurement runs in a fresh subprocess, the two trees
+alternately ``--repeat`` times, and the table shows the best of each, so both columns come
+from one run on the same machine. Times are CPU seconds of the process
+(``time.process_time``, and the children's user + system time for whole processes): on a
+shared machine they vary far less than wall time, which another job's load stretches. Compare
+the columns, not the absolute numbers of two days.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import dataclasses
+import functools
+import gc
 import json
 import os
 import resource
 import subprocess
 import sys
 import time
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
+from unittest import mock
 
 ROOT = Path(__file__).resolve().parent.parent
 _PACKAGES = (
@@ -36,54 +52,84 @@ _PACKAGES = (
     "fodiff_actuator",
 )
 _RUN_SYSTEM = "import sys; from fodiff_bringup.system import main; sys.exit(main(sys.argv[1:]))"
-_REPEATS = 3
+# part -> (class in fodiff_core.system, methods); a class the tree lacks is left out
+_PARTS: dict[str, tuple[tuple[str, tuple[str, ...]], ...]] = {
+    "field": (("FieldStep", ("state", "advance")),),
+    "coverage": (("CoordinatorStep", ("update",)),),
+    "actuators": (
+        ("ActuatorBatch", ("control", "advance")),
+        ("ActuatorStep", ("control", "advance")),
+    ),
+}
+_SWARMS = (16, 64)
+_SET_UP_STEPS = 100  # the parts are timed from this step on
+_COVERAGE_TARGET_US = 50.0  # the coordinator's share of a 4-robot step (issue 13)
 
 
-def _breakdown(duration: float) -> dict[str, float]:
-    """Microseconds per step of each part, over the driver's loop with clocks between calls."""
-    from fodiff_core.driver import SeriesRecorder  # noqa: PLC0415  (the tree under test)
-    from fodiff_core.scenario import PRESETS  # noqa: PLC0415
-    from fodiff_core.system import ActuatorStep, CoordinatorStep, FieldStep  # noqa: PLC0415
+def _clocked(spent: dict[str, float], part: str, method: Callable[..., Any]) -> Callable[..., Any]:
+    """``method``, adding the CPU seconds of each call to ``spent[part]``.
 
-    scenario = PRESETS["static"]
-    n_steps = round(duration / scenario.field.dt)
+    None of the timed methods calls another, so no time is counted twice.
+    """
     clock = time.process_time
-    start = clock()
-    field, coordinator = FieldStep(scenario, n_steps), CoordinatorStep(scenario)
-    actuators = [ActuatorStep(scenario, i) for i in range(scenario.robots.count)]
-    recorder = SeriesRecorder(n_steps, len(actuators))
-    robots = {actuator.robot_id: actuator.state() for actuator in actuators}
-    spent = {"field": 0.0, "coverage": 0.0, "bookkeeping": 0.0}
-    spent.update({f"actuator {a.robot_id}": 0.0 for a in actuators})
-    for k in range(n_steps + 1):
-        t0 = clock()
-        snapshot = field.state()
-        t1 = clock()
-        coverage = coordinator.update(
-            k, snapshot.sensors, {r.robot_id: r.position for r in robots.values()}
-        )
-        t2 = clock()
-        commands = []
-        for actuator in actuators:
-            tick = clock()
-            cell = coverage.cell(actuator.robot_id)
-            commands.append(actuator.control(k, cell.centroid, cell.mass, cell.mean))
-            if k < n_steps:
-                robots[actuator.robot_id] = actuator.advance()
-            spent[f"actuator {actuator.robot_id}"] += clock() - tick
-        t3 = clock()
-        recorder.record(snapshot, coverage, commands)
-        t4 = clock()
-        if k < n_steps:
-            field.advance(commands)
-        t5 = clock()
-        spent["field"] += (t1 - t0) + (t5 - t4)
-        spent["coverage"] += t2 - t1
-        spent["bookkeeping"] += t4 - t3
-    total = clock() - start
-    spent["bookkeeping"] += total - sum(spent.values())  # set-up and the loop itself
-    spent["step (all)"] = total
-    return {name: 1e6 * seconds / n_steps for name, seconds in spent.items()}
+
+    @functools.wraps(method)
+    def timed(*args: Any, **kwargs: Any) -> Any:
+        start = clock()
+        result = method(*args, **kwargs)
+        spent[part] += clock() - start
+        return result
+
+    return timed
+
+
+@contextlib.contextmanager
+def _clocks() -> Iterator[dict[str, float]]:
+    """CPU seconds of each part while the block runs (its classes' methods patched)."""
+    from fodiff_core import system  # noqa: PLC0415  (the tree under test)
+
+    spent = dict.fromkeys(_PARTS, 0.0)
+    with contextlib.ExitStack() as patches:
+        for part, classes in _PARTS.items():
+            present = [(getattr(system, name, None), methods) for name, methods in classes]
+            for cls, methods in (entry for entry in present if entry[0] is not None):
+                for name in methods:
+                    timed = _clocked(spent, part, getattr(cls, name))
+                    patches.enter_context(mock.patch.object(cls, name, timed))
+        yield spent
+
+
+def _timed_run(count: int, duration: float) -> dict[str, float]:
+    """Microseconds per step of each part over one ``driver.run`` of the static scenario.
+
+    From step ``_SET_UP_STEPS`` on (the driver's progress call there starts the clock), so
+    the set-up of the step objects is not counted.
+    """
+    from fodiff_core import driver  # noqa: PLC0415
+    from fodiff_core.scenario import preset, swarm  # noqa: PLC0415
+
+    static = preset("static")
+    scenario = static if count == static.robots.count else swarm(static, count)
+    warm = dataclasses.replace(scenario, run=dataclasses.replace(static.run, duration=0.02))
+    driver.run(warm)
+    started: list[tuple[float, dict[str, float]]] = []
+    gc.collect()
+    gc.freeze()  # earlier runs' objects would make the collector's passes dearer
+    with _clocks() as spent:
+
+        def start(step: int, n_steps: int) -> None:
+            if not started:
+                started.append((time.process_time(), dict(spent)))
+
+        result = driver.run(scenario, duration, progress=start, progress_every=_SET_UP_STEPS)
+        end = time.process_time()
+    gc.unfreeze()
+    begin, before = started[0]
+    parts = {name: seconds - before[name] for name, seconds in spent.items()}
+    parts["bookkeeping"] = end - begin - sum(parts.values())
+    parts["step (all)"] = end - begin
+    steps = result.n_steps - _SET_UP_STEPS
+    return {name: 1e6 * seconds / steps for name, seconds in parts.items()}
 
 
 def _children_cpu() -> float:
@@ -91,19 +137,16 @@ def _children_cpu() -> float:
     return usage.ru_utime + usage.ru_stime
 
 
-def _whole_process(duration: float) -> float:
-    """Best CPU seconds of ``run_system --headless --duration`` as a fresh process."""
-    best = float("inf")
-    for _ in range(_REPEATS):
-        start = _children_cpu()
-        subprocess.run(
-            [sys.executable, "-c", _RUN_SYSTEM, "--headless", "--duration", str(duration)],
-            check=True,
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.DEVNULL,
-        )
-        best = min(best, _children_cpu() - start)
-    return best
+def _whole_process(duration: float) -> tuple[float, float]:
+    """CPU and wall seconds of ``run_system --headless --duration`` as a fresh process."""
+    start, wall = _children_cpu(), time.perf_counter()
+    subprocess.run(
+        [sys.executable, "-c", _RUN_SYSTEM, "--headless", "--duration", str(duration)],
+        check=True,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    return _children_cpu() - start, time.perf_counter() - wall
 
 
 def _long_run(duration: float) -> dict[str, float]:
@@ -134,30 +177,43 @@ def _long_run(duration: float) -> dict[str, float]:
     return {"wall": wall, "early_us": early, "late_us": late, "late/early": late / early}
 
 
-def measure(long: bool) -> dict[str, Any]:
-    """Every measurement of this tree, JSON-ready."""
+def measure(what: str) -> dict[str, Any]:
+    """One measurement of this process's tree, JSON-ready (``--json WHAT``)."""
     import fodiff_core  # noqa: PLC0415
 
-    best: dict[str, float] = {}
-    for _ in range(_REPEATS):
-        for name, value in _breakdown(6.0).items():
-            best[name] = min(best.get(name, float("inf")), value)
-    return {
-        "tree": str(Path(fodiff_core.__file__).resolve().parents[3]),
-        "parts_us": best,
-        "process_s": {str(d): _whole_process(d) for d in (0.2, 6.0, 24.0)},
-        "long": _long_run(600.0) if long else None,
-    }
+    tree = str(Path(fodiff_core.__file__).resolve().parents[4])
+    if what == "parts":
+        swarms = {str(count): _timed_run(count, 2.0)["coverage"] for count in _SWARMS}
+        return {"tree": tree, "parts_us": _timed_run(4, 6.0), "swarm_coverage_us": swarms}
+    if what == "long":
+        return {"tree": tree, "long": _long_run(600.0)}
+    cpu, wall = _whole_process(float(what))
+    return {"tree": tree, "process_s": {what: cpu}, "process_wall_s": {what: wall}}
 
 
-def _against(tree: Path, long: bool) -> dict[str, Any]:
-    """``measure`` on the packages of ``tree``, in a subprocess."""
-    sources = [str(tree / "ros2_ws" / "src" / package) for package in _PACKAGES]
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join([*sources, os.environ.get("PYTHONPATH", "")]))
-    command = [sys.executable, __file__, "--json"] + (["--long"] if long else [])
+def _subprocess(tree: Path | None, what: str) -> dict[str, Any]:
+    """``measure(what)`` in a fresh interpreter, on the packages of ``tree`` (None: this one)."""
+    env = dict(os.environ)
+    if tree is not None:
+        sources = [str(tree / "ros2_ws" / "src" / package) for package in _PACKAGES]
+        env["PYTHONPATH"] = os.pathsep.join([*sources, env.get("PYTHONPATH", "")])
+    command = [sys.executable, __file__, "--json", what]
     output = subprocess.run(command, check=True, env=env, capture_output=True, text=True).stdout
     result: dict[str, Any] = json.loads(output)
     return result
+
+
+def _best(results: list[dict[str, Any]]) -> dict[str, Any]:
+    """The smallest of each number over repeated measurements of one tree."""
+    best: dict[str, Any] = {"tree": results[0]["tree"], "long": None}
+    for result in results:
+        for key in ("parts_us", "swarm_coverage_us", "process_s", "process_wall_s"):
+            mine = best.setdefault(key, {})
+            for name, value in result.get(key, {}).items():
+                mine[name] = min(mine.get(name, float("inf")), value)
+        if "long" in result:
+            best["long"] = result["long"]
+    return best
 
 
 def _table(results: list[dict[str, Any]]) -> str:
@@ -178,14 +234,20 @@ def _table(results: list[dict[str, Any]]) -> str:
 
     parts = [result["parts_us"] for result in results]
     for name in parts[-1]:
-        row(f"per step: {name}", [p[name] for p in parts], "us")
+        target = f"<= {_COVERAGE_TARGET_US:.0f} us" if name == "coverage" else ""
+        row(f"per step, 4 robots: {name}", [p[name] for p in parts], "us", target)
+    for count in map(str, _SWARMS):
+        values = [result["swarm_coverage_us"][count] for result in results]
+        row(f"per step, {count} robots: coverage", values, "us", "<= before" if two else "")
     targets = {"0.2": "", "6.0": "<= 0.8 s", "24.0": "<= 2.0 s"}
     for duration, target in targets.items():
         values = [result["process_s"][duration] for result in results]
         row(f"run_system --headless --duration {duration} (process, CPU)", values, "s", target)
-    longs = [result["long"] for result in results if result["long"] is not None]
-    if longs:
-        mine = longs[-1]
+    for duration in targets:
+        values = [result["process_wall_s"][duration] for result in results]
+        row(f"run_system --headless --duration {duration} (process, wall)", values, "s")
+    mine = results[-1]["long"]
+    if mine is not None:
         lines.append(
             f"| 600 s static controlled (in process, CPU) | {mine['wall']:.1f} s | | | <= 60 s |"
         )
@@ -197,20 +259,28 @@ def _table(results: list[dict[str, Any]]) -> str:
 
 
 def main() -> None:
-    """Measure this tree (and ``--against`` another) and print the table."""
+    """Measure this tree (and ``--against`` another) alternately and print the table."""
     options = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     options.add_argument("--against", type=Path, help="source tree to measure as 'before'")
     options.add_argument("--long", action="store_true", help="also the 600 s run (this tree)")
-    options.add_argument("--json", action="store_true", help=argparse.SUPPRESS)
+    options.add_argument("--repeat", type=int, default=3, help="rounds of every measurement")
+    options.add_argument("--json", help=argparse.SUPPRESS)
     args = options.parse_args()
     if args.json:
-        print(json.dumps(measure(args.long)))
+        print(json.dumps(measure(args.json)))
         return
-    results = [_against(args.against, long=False)] if args.against else []
-    results.append(measure(args.long))
-    for result in results:
+    trees: list[Path | None] = [args.against, None] if args.against else [None]
+    runs: list[list[dict[str, Any]]] = [[] for _ in trees]
+    for _ in range(args.repeat):
+        for what in ("parts", "0.2", "6.0", "24.0"):
+            for tree, results in zip(trees, runs, strict=True):
+                results.append(_subprocess(tree, what))
+    if args.long:
+        runs[-1].append(_subprocess(None, "long"))
+    best = [_best(results) for results in runs]
+    for result in best:
         print(f"tree: {result['tree']}")
-    print(_table(results))
+    print(_table(best))
 
 
 if __name__ == "__main__":
