@@ -9,10 +9,13 @@ from __future__ import annotations
 import sys
 
 import _bootstrap  # noqa: F401  (sets up if needed and re-executes inside the environment)
-from fodiff_experiments.sweep_cli import main as run
 
 
 def main() -> int:
+    # Imported here: each local Dask worker re-runs this file as __mp_main__, and the
+    # command's modules (matplotlib among them) cost each worker 0.4 s of CPU at its start.
+    from fodiff_experiments.sweep_cli import main as run  # noqa: PLC0415
+
     return run(sys.argv[1:])
 
 

@@ -28,6 +28,18 @@ CONNECT_TIMEOUT = 30.0
 """Seconds to wait for an existing scheduler to answer."""
 PRELOAD = ("distributed", "fodiff_experiments.runner", "fodiff_experiments.tuning")
 """Modules the local workers' fork server imports once, before it forks any worker."""
+LOCAL_CONFIG: dict[str, object] = {
+    "distributed.worker.multiprocessing-method": "forkserver",
+    # The statistical profiler walks the running task's stack every 10 ms in each worker:
+    # about 10% of a worker's CPU during a sweep, for a dashboard the local cluster lacks.
+    "distributed.worker.profile.enabled": False,
+    # Event-loop ticks (20 ms), memory checks (100 ms) and system statistics (500 ms) in
+    # every worker and in the scheduler/nanny process: 2-3% of a core each, idle or not.
+    "distributed.admin.tick.interval": "1s",
+    "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.admin.system-monitor.interval": "5s",
+}
+"""Dask settings of the local cluster: its workers, forked, spend their CPU on the points."""
 
 
 def default_workers() -> int:
@@ -43,14 +55,15 @@ def open_client(workers: int | None = None, scheduler: str | None = None) -> Ite
     dashboard) lives as long as the context. Its workers are forked by a fork server that
     has imported distributed and the experiments' modules once (:data:`PRELOAD`): with
     Dask's default, spawn, each worker imported them anew, 3-5 s of a sweep on two cores;
-    forking this process itself is as fast but not safe once it runs threads.
+    forking this process itself is as fast but not safe once it runs threads. Dask's
+    background work that serves only a dashboard is off or slowed (:data:`LOCAL_CONFIG`).
     """
     if scheduler is not None:
         with Client(scheduler, timeout=CONNECT_TIMEOUT) as client:
             yield client
         return
     count = default_workers() if workers is None else workers
-    with dask.config.set({"distributed.worker.multiprocessing-method": "forkserver"}):
+    with dask.config.set(LOCAL_CONFIG):
         # distributed names its own preload on first use; ours replaces it before the server
         # starts (later calls change nothing: the server runs once per process).
         get_mp_context().set_forkserver_preload(list(PRELOAD))
