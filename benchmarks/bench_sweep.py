@@ -1,83 +1,191 @@
-"""Sweep speed: a 16-point sweep on the local Dask cluster against the same points run one
-after another in this process, side by side (target: at least 1.8x on 2 cores).
+"""Sweep speed: a 16-point sweep as ``scripts/sweep.py`` runs it against the same points run
+one after another in one process, side by side (target: at least 1.8x on 2 cores).
 
-Run: .venv/bin/python benchmarks/bench_sweep.py [duration_s] [workers]. The sweep's time
-includes starting and stopping its LocalCluster; the points are the static scenario with
-spray.gamma 0.3..1.0 (8 values) x spray.hir 10, 15 (the full 6 s by default). The two
-layouts run in the order serial, sweep, sweep, serial, so a change of the host's load
-falls on both alike; each time printed is the mean of its two runs.
+Run: python benchmarks/bench_sweep.py [--duration 6] [--workers N] [--rounds 1]
+
+The points are the static scenario with spray.gamma 0.3..1.0 (8 values) x spray.hir 10, 15,
+each the paper's full 6 s by default. Every run is a fresh process, as a user's command is,
+and times the same region on both sides: from the command line parsed into points
+(``sweep_cli.plan``) to the files written (a JSON file per point, results.csv, summary.csv,
+amount.png, by ``sweep_cli.write_outputs``); the process's imports are left out on both.
+
+- ``sweep``: what ``sweep.py`` does, with its progress bar: a LocalCluster started (its fork
+  server and workers included in the time), ``run_sweep``, the cluster stopped.
+- ``loop``: ``runner.run_point`` then ``SweepStore.write`` for each point in turn, in one
+  process whose BLAS runs one thread, as each Dask worker's does (Dask's
+  ``distributed.nanny.pre-spawn-environ``): the same computation on one core.
+- ``loop, BLAS threads``: the same loop with the BLAS's default threads, as a user's plain
+  loop would run (shown for reference; see benchmarks/README.md).
+
+The layouts run in the order loop, loop BLAS threads, sweep, then the reverse (one round),
+so a change of the host's load falls on all alike. Every run's point files and CSV files are
+checked equal to the first run's; the benchmark fails if they are not.
 """
 
 from __future__ import annotations
 
+import argparse
+import json
+import os
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
-from collections.abc import Sequence
+from pathlib import Path
 from typing import NamedTuple
 
-from fodiff_core.scenario import preset, with_run_options
+import dask
 from fodiff_experiments.engine import default_workers, open_client, run_sweep
-from fodiff_experiments.points import Point, make_points
-from fodiff_experiments.runner import PointDocument, run_point
-from fodiff_experiments.specs import grid, parse_axis
+from fodiff_experiments.runner import run_point
 from fodiff_experiments.store import SweepStore
+from fodiff_experiments.sweep_cli import parser, plan, write_outputs
+
+AXES = ("spray.gamma=0.3:1.0:0.1", "spray.hir=10,15")
+LAYOUTS = ("loop", "loop, BLAS threads", "sweep")
+DERIVED = ("results.csv", "summary.csv")
 
 
-class Timing(NamedTuple):
-    """Wall seconds, CPU seconds of the processes that ran the points, the documents."""
+class Run(NamedTuple):
+    """One run of a layout: its phases' wall seconds and its CPU seconds."""
 
-    wall: float
+    phases: dict[str, float]
     cpu: float
-    documents: list[PointDocument]
+
+    @property
+    def wall(self) -> float:
+        """The whole timed region."""
+        return sum(self.phases.values())
 
 
-def one_by_one(points: Sequence[Point]) -> Timing:
-    """The points run one after another in this process."""
-    start, cpu = time.perf_counter(), time.process_time()
-    documents = [run_point(point) for point in points]
-    return Timing(time.perf_counter() - start, time.process_time() - cpu, documents)
+def command_line(out: Path, duration: float) -> argparse.Namespace:
+    """The sweep.py command line of the benchmark's points."""
+    words = ["static", "--out", str(out), "--duration", str(duration)]
+    return parser().parse_args([*words, *(w for axis in AXES for w in ("--set", axis))])
 
 
-def swept(points: Sequence[Point], workers: int) -> Timing:
-    """The sweep on a new LocalCluster (start and stop in the wall time; CPU: the workers')."""
-    with tempfile.TemporaryDirectory() as folder:
-        store = SweepStore(folder)
-        start = time.perf_counter()
-        with open_client(workers) as client:
-            before = client.run(time.process_time)
-            outcome = run_sweep(points, store, client)
-            after = client.run(time.process_time)
-        seconds = time.perf_counter() - start
-        if outcome.failures:
-            raise RuntimeError(f"points failed: {outcome.failures}")
-        cpu = sum(after[worker] - before[worker] for worker in after)
-        return Timing(seconds, cpu, [store.read(point) for point in points])
+def loop_side(out: Path, duration: float) -> Run:
+    """The points one after another in this process, then the tables and the figure."""
+    cpu, start = time.process_time(), time.perf_counter()
+    points = plan(command_line(out, duration))
+    store = SweepStore(out)
+    planned = time.perf_counter()
+    for point in points:
+        store.write(run_point(point))
+    ran = time.perf_counter()
+    write_outputs(points, store)
+    end = time.perf_counter()
+    phases = {"plan": planned - start, "points": ran - planned, "outputs": end - ran}
+    return Run(phases, time.process_time() - cpu)
+
+
+def sweep_side(out: Path, duration: float, workers: int) -> Run:
+    """What sweep.py does: the points on a new LocalCluster, then the tables and the figure.
+
+    CPU: this process's (scheduler, client, writing) and the workers' while the points ran.
+    """
+    cpu, start = time.process_time(), time.perf_counter()
+    points = plan(command_line(out, duration))
+    store = SweepStore(out)
+    planned = time.perf_counter()
+    with open_client(workers) as client:
+        up = time.perf_counter()
+        before = client.run(time.process_time)
+        outcome = run_sweep(points, store, client, stream=sys.stderr)
+        after = client.run(time.process_time)
+        ran = time.perf_counter()
+    stopped = time.perf_counter()
+    if outcome.failures:
+        raise RuntimeError(f"points failed: {outcome.failures}")
+    write_outputs(points, store)
+    end = time.perf_counter()
+    phases = {"plan": planned - start, "start": up - planned, "points": ran - up,
+              "stop": stopped - ran, "outputs": end - stopped}
+    workers_cpu = sum(after[worker] - before[worker] for worker in after)
+    return Run(phases, time.process_time() - cpu + workers_cpu)
+
+
+def one_thread_environment() -> dict[str, str]:
+    """The environment Dask's nanny gives each worker before it starts (one BLAS thread)."""
+    return {key: str(value) for key, value in
+            dask.config.get("distributed.nanny.pre-spawn-environ").items()}
+
+
+def run_layout(layout: str, out: Path, duration: float, workers: int) -> Run:
+    """Run one layout in a fresh process; its progress bar and logs are discarded."""
+    environment = {key: value for key, value in os.environ.items()
+                   if key not in one_thread_environment()}
+    if layout != "loop, BLAS threads":
+        environment.update(one_thread_environment())
+    side = "sweep" if layout == "sweep" else "loop"
+    done = subprocess.run(
+        [sys.executable, __file__, "--side", side, "--out", str(out),
+         "--duration", str(duration), "--workers", str(workers)],
+        env=environment, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True,
+        check=True, timeout=1800,
+    )
+    measured = json.loads(done.stdout.splitlines()[-1])
+    return Run(measured["phases"], measured["cpu"])
+
+
+def outputs(out: Path, duration: float) -> tuple[list[object], list[bytes]]:
+    """The point documents (in point order) and the CSV files a run wrote."""
+    store = SweepStore(out)
+    documents: list[object] = [store.read(p) for p in plan(command_line(out, duration))]
+    return documents, [(out / name).read_bytes() for name in DERIVED]
+
+
+def report(runs: dict[str, list[Run]], workers: int) -> None:
+    """Print each layout's wall, phases and CPU, and the speed-ups."""
+    for layout in LAYOUTS:
+        pair = runs[layout]
+        wall = statistics.mean(run.wall for run in pair)
+        cpu = statistics.mean(run.cpu for run in pair)
+        phases = {name: statistics.mean(run.phases[name] for run in pair)
+                  for name in pair[0].phases}
+        each = ", ".join(f"{run.wall:.2f}" for run in pair)
+        print(f"{layout + ':':<20} {wall:6.2f} s wall ({each}), {cpu:6.2f} s CPU, "
+              f"{cpu / wall:.2f} CPUs busy")
+        print(" " * 21 + "  ".join(f"{name} {seconds:.2f}" for name, seconds in phases.items()))
+    sweep = statistics.mean(run.wall for run in runs["sweep"])
+    for layout in LAYOUTS[:2]:
+        serial = statistics.mean(run.wall for run in runs[layout])
+        print(f"speed-up of the sweep on {workers} workers over the {layout}: "
+              f"{serial / sweep:.2f}x")
 
 
 def main() -> None:
-    """Print both wall times, the seconds per point and the speed-up."""
-    duration = float(sys.argv[1]) if len(sys.argv) > 1 else 6.0
-    workers = int(sys.argv[2]) if len(sys.argv) > 2 else default_workers()
-    axes = [parse_axis("spray.gamma=0.3:1.0:0.1"), parse_axis("spray.hir=10,15")]
-    points = make_points(with_run_options(preset("static"), duration=duration), grid(axes))
-    runs = {"serial a": one_by_one(points)}
-    runs["sweep a"] = swept(points, workers)
-    runs["sweep b"] = swept(points, workers)
-    runs["serial b"] = one_by_one(points)
-    same = all(timing.documents == runs["serial a"].documents for timing in runs.values())
-    print(f"{len(points)} points, {duration} s each, {workers} workers; results equal: {same}")
-    for name, label in (("serial", "one after another in one process"),
-                        ("sweep", "sweep on the local Dask cluster")):
-        pair = [runs[f"{name} a"], runs[f"{name} b"]]
-        wall = statistics.mean(t.wall for t in pair)
-        cpu = statistics.mean(t.cpu for t in pair)
-        print(f"{label + ':':<34} {wall:6.2f} s wall ({pair[0].wall:.2f}, {pair[1].wall:.2f}), "
-              f"{cpu:6.2f} s CPU, {cpu / wall:.2f} CPUs busy on average")
-    serial = statistics.mean([runs["serial a"].wall, runs["serial b"].wall])
-    sweep = statistics.mean([runs["sweep a"].wall, runs["sweep b"].wall])
-    print(f"speed-up: {serial / sweep:.2f}x")
+    """Run the layouts side by side and print the comparison (or one side, with --side)."""
+    options = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    options.add_argument("--duration", type=float, default=6.0)
+    options.add_argument("--workers", type=int, default=default_workers())
+    options.add_argument("--rounds", type=int, default=1)
+    options.add_argument("--side", choices=("loop", "sweep"), help=argparse.SUPPRESS)
+    options.add_argument("--out", type=Path, help=argparse.SUPPRESS)
+    args = options.parse_args()
+    if args.side is not None:
+        run = (loop_side(args.out, args.duration) if args.side == "loop"
+               else sweep_side(args.out, args.duration, args.workers))
+        print(json.dumps(run._asdict()))
+        return
+    order = [*LAYOUTS, *reversed(LAYOUTS)] * args.rounds
+    runs: dict[str, list[Run]] = {layout: [] for layout in LAYOUTS}
+    reference: tuple[list[object], list[bytes]] | None = None
+    load = os.getloadavg()[0]
+    with tempfile.TemporaryDirectory() as folder:
+        for index, layout in enumerate(order):
+            out = Path(folder) / f"run{index}"
+            runs[layout].append(run_layout(layout, out, args.duration, args.workers))
+            written = outputs(out, args.duration)
+            if reference is None:
+                reference = written
+            elif written != reference:
+                raise SystemExit(f"the {layout} run wrote other numbers than the first run")
+    count = len(reference[0]) if reference else 0
+    print(f"{count} points, {args.duration} s each, {args.workers} workers; every run's "
+          f"point files and CSV files checked equal; "
+          f"load average {load:.1f} before, {os.getloadavg()[0]:.1f} after")
+    report(runs, args.workers)
 
 
 if __name__ == "__main__":
