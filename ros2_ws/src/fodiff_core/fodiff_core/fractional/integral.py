@@ -21,6 +21,7 @@ from .history import ExactHistory, HistoryMode, SOEHistory
 from .oustaloup import OustaloupHistory
 from .oustaloup_integral import OustaloupIntegral
 from .samples import as_sample, check_shape
+from .streaming import StreamingOperator
 from .weights import ConvolutionWeights, GrunwaldWeights, TrapezoidWeights
 
 FloatArray = NDArray[np.float64]
@@ -67,7 +68,7 @@ class IntegralSpec:
             )
 
 
-class RLIntegral:
+class RLIntegral(StreamingOperator):
     """Streaming RL integral: ``update(f(t_n))`` returns ``I^β f(t_n)``, the first at t_0 = 0.
 
     The constant ``f_0`` is integrated exactly (``f_0 t^β / Γ(β+1)``) and the rest,
@@ -88,16 +89,6 @@ class RLIntegral:
         self._first: FloatArray | None = None
         self._value = np.zeros(self._shape)
         self._step = -1
-
-    @property
-    def step(self) -> int:
-        """Index n of the last sample f(t_n) (-1 before the first update)."""
-        return self._step
-
-    @property
-    def value(self) -> FloatArray:
-        """The last value returned by ``update`` (zeros before)."""
-        return self._value.copy()
 
     def update(self, sample: ArrayLike) -> FloatArray:
         """Push ``f(t_n)`` and return ``I^β f(t_n)`` (zeros for the first sample, t_0 = 0).
