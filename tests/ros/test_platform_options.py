@@ -49,6 +49,21 @@ def test_onboard_sensing_gives_the_headless_numbers_over_dds() -> None:
     assert_identical(outcome.result, reference)
 
 
+def test_onboard_sensing_over_a_noisy_9x9_network_over_dds_and_its_bag_equal_headless(
+    tmp_path: Path,
+) -> None:
+    # FieldState carries every interior node (the onboard readings), the CVT picks the 9x9
+    scenario = _sensing(network_x=9, network_y=9, onboard="point", noise_std=0.05, noise_seed=3)
+    reference = driver.run(scenario)
+    network = driver.run(_sensing(network_x=9, network_y=9, noise_std=0.05, noise_seed=3))
+    assert not (reference.spray_rates == network.spray_rates).all()
+    bag = tmp_path / "bag"
+    outcome = run_in_process(scenario, bag=bag, wall_timeout=120.0, intra_process=False)
+    assert outcome.complete, outcome.failures
+    assert_identical(outcome.result, reference)
+    assert_identical(read_run(bag, scenario), reference)
+
+
 def test_an_open_loop_path_gives_the_headless_numbers_over_dds() -> None:
     base = short("static")
     motion = dataclasses.replace(

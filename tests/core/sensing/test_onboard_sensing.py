@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 from fodiff_core import driver
 from fodiff_core.errors import ParameterError
-from fodiff_core.pde import Grid
+from fodiff_core.pde import FieldSolver, Grid
 from fodiff_core.scenario import Scenario, SensingSettings
-from fodiff_core.sensing import OnboardSensor
-from fodiff_core.system import CoordinatorStep
-from fodiff_testing.runs import headless, short
+from fodiff_core.sensing import FieldReadings, OnboardSensor, SensorNetwork
+from fodiff_core.system import CoordinatorStep, FieldStep, field_model, point_sources
+from fodiff_testing.runs import short
 
 GRID = Grid(30, 30)
 NODES = GRID.sensor_positions()
@@ -67,11 +67,12 @@ def test_onboard_sensing_replaces_the_cells_mean_only():
         assert own.mean != cell.mean
 
 
-def test_onboard_sensing_with_a_tiny_radius_sprays_less_than_the_network():
+@pytest.mark.parametrize("coarse", [0, 9], ids=["29x29", "9x9"])
+def test_onboard_sensing_with_a_tiny_radius_sprays_less_than_the_network(coarse):
     # The robots start away from the source: their own reading is lower than the mean over
     # the part of their cell within 0.25, which reaches towards the source.
-    network = headless("static")
-    onboard = driver.run(_onboard("footprint", 0.001))
+    network = driver.run(_onboard("off", network=coarse))
+    onboard = driver.run(_onboard("footprint", 0.001, network=coarse))
     k_on = 250
     assert np.all(onboard.spray_rates[k_on + 1 :] < 0)
     assert np.all(onboard.spray_rates[k_on + 1 :] > network.spray_rates[k_on + 1 :])
@@ -98,18 +99,60 @@ def test_bad_onboard_keys_are_refused_naming_the_key(flat, message):
         Scenario.from_parameters(flat)
 
 
-def test_onboard_sensing_over_a_9x9_network_reads_the_networks_sensors():
+def _bilinear(phi: np.ndarray, where: np.ndarray) -> np.ndarray:
+    """phi of the PDE grid's nodes (ny+1, nx+1) interpolated by hand at ``where`` (m, 2)."""
+    ny, nx = phi.shape[0] - 1, phi.shape[1] - 1
+    u, v = where[:, 0] * nx, where[:, 1] * ny
+    i, j = np.floor(u).astype(int), np.floor(v).astype(int)
+    a, b = u - i, v - j
+    return (
+        (1 - a) * (1 - b) * phi[j, i]
+        + a * (1 - b) * phi[j, i + 1]
+        + (1 - a) * b * phi[j + 1, i]
+        + a * b * phi[j + 1, i + 1]
+    )
+
+
+def test_onboard_sensing_over_a_9x9_network_reads_the_pde_field_not_the_network():
     scenario = _onboard("point", network=9)
-    coarse = Grid(10, 10)
-    sensor = OnboardSensor.of(scenario)
-    assert sensor == OnboardSensor(coarse, "point", 0.05)
-    sensors = np.exp(3.0 * coarse.sensor_positions()[:, 0])  # 81 readings, as FieldState's
-    positions = {0: (0.3, 0.3), 1: (0.71, 0.64)}
-    snapshot = CoordinatorStep(scenario).update(0, sensors, positions)
-    expected = OnboardSensor(coarse).read(sensors, np.array(list(positions.values())))
-    assert [cell.mean for cell in snapshot.cells] == (expected * (GRID.hx * GRID.hy)).tolist()
-    linear = 1.0 + 2.0 * coarse.sensor_positions()[:, 0]  # interpolated exactly between sensors
-    assert OnboardSensor(coarse).read(linear, np.array([[0.45, 0.5]])) == pytest.approx([1.9])
+    assert OnboardSensor.of(scenario) == OnboardSensor(GRID, "point", 0.05)
+    field = FieldStep(scenario)
+    solver = FieldSolver(field_model(scenario), point_sources(scenario), None)
+    for _ in range(40):  # the source's plume, no spray
+        field.advance([])
+        solver.advance_sprays([], [])
+    state = field.state()
+    assert (state.nx, state.ny, state.sensors.size) == (30, 30, 29 * 29)
+    positions = {0: (0.34, 0.27), 1: (0.71, 0.64), 2: (0.52, 0.18)}  # on no 9x9 sensor
+    robots = np.array(list(positions.values()))
+    snapshot = CoordinatorStep(scenario).update(0, state.sensors, positions)
+    means = np.array([cell.mean for cell in snapshot.cells]) / (GRID.hx * GRID.hy)
+    assert means == pytest.approx(_bilinear(solver.phi, robots), rel=1e-12, abs=0.0)
+    coarse = SensorNetwork.of(scenario)
+    of_network = OnboardSensor(coarse.layout).read(coarse.read(solver.phi), robots)
+    assert np.all(np.abs(means - of_network) > 1e-3 * np.abs(means))
+    # the CVT keeps the 9x9 network: the masses are those of the network's FieldState
+    network_only = dataclasses.replace(scenario, sensing=SensingSettings(network_x=9, network_y=9))
+    alone = FieldStep(network_only)
+    for _ in range(40):
+        alone.advance([])
+    cells = CoordinatorStep(network_only).update(0, alone.state().sensors, positions).cells
+    assert [cell.mass for cell in snapshot.cells] == [cell.mass for cell in cells]
+
+
+@pytest.mark.parametrize("network", [0, 9], ids=["29x29", "9x9"])
+def test_onboard_on_keeps_the_networks_readings_noise_included(network):
+    noisy = SensingSettings(network_x=network, network_y=network, noise_std=0.05, noise_seed=3)
+    off = dataclasses.replace(short("static"), sensing=noisy)
+    on = dataclasses.replace(off, sensing=dataclasses.replace(noisy, onboard="point"))
+    network_state, every_node = FieldStep(off).state(), FieldStep(on).state()
+    readings = FieldReadings.of(on)
+    assert np.array_equal(readings.of_network(every_node.sensors), network_state.sensors)
+    assert (every_node.nx, every_node.ny) == (30, 30)
+    exact = FieldStep(short("static")).state().sensors
+    assert np.all(every_node.sensors != exact)  # every node noisy, the network's and the others'
+    if network == 0:  # the full network: FieldState as with onboard off, bit for bit
+        assert np.array_equal(every_node.sensors, network_state.sensors)
 
 
 def test_onboard_sensing_with_a_9x9_network_runs_and_sprays_on_its_own_reading():
@@ -118,5 +161,7 @@ def test_onboard_sensing_with_a_9x9_network_runs_and_sprays_on_its_own_reading()
     k_on = 250
     assert np.all(coarse.spray_rates[k_on + 1 :] < 0)
     assert not np.array_equal(coarse.spray_rates, full.spray_rates)
-    # the robots start on no sensor of the 9x9 network: interpolated between its sensors
     assert np.array_equal(coarse.amount[: k_on + 1], full.amount[: k_on + 1])
+    # the robots start where they are whatever the network: the same PDE reading, one spray
+    assert np.all(coarse.spray_rates[k_on] < 0)
+    assert np.array_equal(coarse.spray_rates[: k_on + 1], full.spray_rates[: k_on + 1])

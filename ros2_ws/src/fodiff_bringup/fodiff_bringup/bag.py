@@ -16,7 +16,7 @@ from typing import Any
 
 from fodiff_core.driver import RunResult
 from fodiff_core.scenario import Scenario
-from fodiff_core.sensing import SensorNetwork
+from fodiff_core.sensing import FieldReadings
 from fodiff_ros.convert import (
     coverage_snapshot,
     field_snapshot,
@@ -125,7 +125,7 @@ def _adder(
     """What takes a message of ``topic`` into ``steps`` (None: not needed)."""
     settings = scenario.field
     if topic == FIELD_STATE_TOPIC:
-        nx, ny = SensorNetwork.of(scenario).subdivisions
+        nx, ny = FieldReadings.of(scenario).subdivisions
         return lambda message: steps.add_field(field_snapshot(message, nx, ny, settings.dt))
     if topic == COVERAGE_STATE_TOPIC:
         return lambda message: steps.add_coverage(coverage_snapshot(message, settings.dt))

@@ -14,7 +14,7 @@ from typing import Any
 
 from fodiff_core.driver import RunResult, SeriesRecorder
 from fodiff_core.scenario import Scenario
-from fodiff_core.sensing import SensorNetwork
+from fodiff_core.sensing import FieldReadings
 from fodiff_core.system import CoverageSnapshot, FieldSnapshot, SprayCommandData
 from fodiff_msgs.msg import CoverageState, FieldState, RunEvent, SprayCommand
 from fodiff_ros.convert import (
@@ -183,7 +183,7 @@ class MonitorNode(TransportNode):
             qos,
             self._on_field,
             field_snapshot,
-            *SensorNetwork.of(scenario).subdivisions,
+            *FieldReadings.of(scenario).subdivisions,
             settings.dt,
         )
         if metrics_only:

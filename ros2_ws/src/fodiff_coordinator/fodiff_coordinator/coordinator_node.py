@@ -14,7 +14,7 @@ from enum import Enum, auto
 from functools import partial
 from typing import Any
 
-from fodiff_core.sensing import SensorNetwork
+from fodiff_core.sensing import FieldReadings
 from fodiff_core.system import (
     ActuatorSnapshot,
     CoordinatorStep,
@@ -103,7 +103,7 @@ class CoordinatorNode(LockstepNode):
             LOCKSTEP,
             self._on_field,
             field_snapshot,
-            *SensorNetwork.of(self.scenario).subdivisions,
+            *FieldReadings.of(self.scenario).subdivisions,
             settings.dt,
         )
         for robot_id in sorted(self.live):

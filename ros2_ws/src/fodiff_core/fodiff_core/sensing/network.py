@@ -54,7 +54,21 @@ class SensorNetwork:
 
     def read(self, phi: npt.ArrayLike) -> FloatArray:
         """phi at the sensors, flat row-major, from the PDE grid's nodal ``phi`` (ny+1, nx+1)."""
+        return self.pick(self.grid.sensors(np.asarray(phi, dtype=np.float64)))
+
+    @property
+    def among_nodes(self) -> tuple[slice, slice]:
+        """Where the sensors sit in a ``(ny-1, nx-1)`` array of the PDE grid's interior nodes."""
         stride_x = self.grid.nx // self.layout.nx
         stride_y = self.grid.ny // self.layout.ny
-        nodes = np.asarray(phi, dtype=np.float64)
-        return nodes[stride_y : self.grid.ny : stride_y, stride_x : self.grid.nx : stride_x].ravel()
+        return slice(stride_y - 1, None, stride_y), slice(stride_x - 1, None, stride_x)
+
+    def pick(self, nodes: npt.ArrayLike) -> FloatArray:
+        """The sensors' values, flat row-major, out of values at every interior PDE node.
+
+        Args:
+            nodes: ``(ny-1)*(nx-1)`` values (flat row-major, or that shape) at the PDE
+                grid's interior nodes, e.g. FieldState's readings with ``sensing.onboard`` on.
+        """
+        values = np.asarray(nodes, dtype=np.float64).reshape(self.grid.ny - 1, self.grid.nx - 1)
+        return values[self.among_nodes].ravel()

@@ -15,16 +15,20 @@ FloatArray = npt.NDArray[np.float64]
 @dataclass(frozen=True)
 class SensorNoise:
     """Independent N(0, std^2) noise on every reading, drawn from a generator seeded by
-    ``(seed, step)``: step k's noise depends on nothing else (not on what was drawn before,
-    nor on which process draws it), so runs repeat and every layout reads the same numbers.
+    ``(seed, step, *stream)``: step k's noise depends on nothing else (not on what was drawn
+    before, nor on which process draws it), so runs repeat and every layout reads the same
+    numbers.
 
     Attributes:
         std: Standard deviation, concentration (amount per area); 0 leaves readings exact.
         seed: The run's seed.
+        stream: Further words of the generator's seed, telling independent sets of sensors
+            apart: ``()`` (seed ``(seed, step)``) the network's.
     """
 
     std: float = 0.0
     seed: int = 0
+    stream: tuple[int, ...] = ()
 
     @classmethod
     def of(cls, scenario: Scenario) -> SensorNoise:
@@ -36,5 +40,5 @@ class SensorNoise:
         values = np.asarray(readings, dtype=np.float64)
         if self.std == 0.0:
             return values
-        generator = np.random.default_rng([self.seed, step])
+        generator = np.random.default_rng([self.seed, step, *self.stream])
         return values + generator.normal(0.0, self.std, values.shape)

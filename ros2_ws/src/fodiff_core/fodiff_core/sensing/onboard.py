@@ -1,11 +1,11 @@
 """Collocated sensing: each robot's own reading of phi where it is (issue 15's onboard sensor).
 
-The reading is taken from the field's published readings (FieldState, noise included): the
-sensor network's, the PDE grid's interior nodes unless ``sensing.network_x``/``network_y``
-make it coarser. ``point`` interpolates them bilinearly at the robot's position (clamped to
-the sensors' hull, i.e. constant beyond the outermost ones); ``footprint`` is their mean over
-the sensors strictly within ``radius`` of the robot, and the point reading when no sensor
-lies that close.
+The reading is taken from the field's published readings (FieldState, noise included), which
+with ``sensing.onboard`` on hold every interior node of the PDE grid whatever the sensor
+network (``FieldReadings``): the robot reads the PDE field, not the network. ``point``
+interpolates them bilinearly at the robot's position (clamped to the interior nodes' hull,
+i.e. constant beyond the outermost ones); ``footprint`` is their mean over the nodes strictly
+within ``radius`` of the robot, and the point reading when no node lies that close.
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ class OnboardSensor:
     """The robots' onboard sensors over a grid's interior-node readings.
 
     Attributes:
-        grid: The grid whose interior nodes the readings are at (the network's layout).
+        grid: The grid whose interior nodes the readings are at (the PDE grid).
         kind: ``point`` or ``footprint``.
         radius: The footprint's radius, length.
     """
@@ -42,7 +42,7 @@ class OnboardSensor:
         sensing = scenario.sensing
         if sensing.onboard == "off":
             return None
-        return cls(SensorNetwork.of(scenario).layout, sensing.onboard, sensing.onboard_radius)
+        return cls(SensorNetwork.of(scenario).grid, sensing.onboard, sensing.onboard_radius)
 
     def read(self, readings: npt.ArrayLike, robots: npt.ArrayLike) -> FloatArray:
         """Each robot's reading, ``(m,)``.

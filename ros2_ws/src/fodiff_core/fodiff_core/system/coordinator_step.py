@@ -12,7 +12,7 @@ import numpy.typing as npt
 from fodiff_core.coverage import Assignment, SensorLayout, cell_polygons
 from fodiff_core.errors import StepOrderError
 from fodiff_core.scenario import Scenario
-from fodiff_core.sensing import OnboardSensor, SensorNetwork
+from fodiff_core.sensing import FieldReadings, OnboardSensor
 from fodiff_core.system.builders import sensor_area
 from fodiff_core.system.snapshots import (
     CellPolygons,
@@ -53,11 +53,14 @@ class CoordinatorStep:
         """Lay out the scenario's sensor network (``sensing``).
 
         Each sensor weighs the area of its network cell in the masses and centroids (eqs.
-        12-13); the means reach the controllers in the PDE grid's nodal unit whatever the
-        network (``control.unit``).
+        12-13). With ``sensing.onboard`` on, FieldState reads every interior node of the PDE
+        grid: the network's sensors are taken from them, and the robots' own readings
+        interpolate them all (``FieldReadings``, ``OnboardSensor``). The means reach the
+        controllers in the PDE grid's nodal unit whatever the network (``control.unit``).
         """
         self.scenario = scenario
-        network = SensorNetwork.of(scenario)
+        self._readings = FieldReadings.of(scenario)
+        network = self._readings.network
         self._layout = SensorLayout(network.positions(), network.area)
         self._scale = {"nodal": sensor_area(scenario), "density": 1.0}[scenario.control.unit]
         self._onboard = OnboardSensor.of(scenario)
@@ -102,7 +105,8 @@ class CoordinatorStep:
         Args:
             partition: This step's ``partition``; a robot missing from it is dropped
                 (lost) and its held centroid forgotten.
-            sensors: phi at the sensors, flat row-major (FieldState.concentration).
+            sensors: FieldState's readings, flat row-major (FieldState.concentration): the
+                network's, or every interior node's with ``sensing.onboard`` on.
 
         Raises:
             StepOrderError: ``partition`` is for another step than the expected one.
@@ -112,7 +116,9 @@ class CoordinatorStep:
         ids = partition.ids
         robots = partition.assignment.robots
         stats = self._layout.stats(
-            sensors, partition.assignment, self.scenario.coverage.sensing_radius
+            self._readings.of_network(sensors),
+            partition.assignment,
+            self.scenario.coverage.sensing_radius,
         )
         # As Python floats at once (bit-exact): indexing numpy arrays robot by robot cost more
         # than the statistics, between processes.
@@ -158,7 +164,7 @@ class CoordinatorStep:
 
         Args:
             step: k; must follow the previous call's step.
-            sensors: phi at the sensors, flat row-major (FieldState.concentration).
+            sensors: FieldState's readings, flat row-major (FieldState.concentration).
             positions: Position at ``t_k`` of each live robot, by id; a robot missing here
                 is dropped (lost) and its held centroid forgotten.
 

@@ -7,7 +7,7 @@ from collections.abc import Sequence
 from fodiff_core.errors import StepOrderError
 from fodiff_core.pde import FieldSolver
 from fodiff_core.scenario import Scenario
-from fodiff_core.sensing import SensorNetwork, SensorNoise
+from fodiff_core.sensing import FieldReadings
 from fodiff_core.system.builders import check_sources_in_square, field_model, point_sources
 from fodiff_core.system.snapshots import FieldSnapshot, SprayCommandData, frozen_array
 
@@ -28,8 +28,7 @@ class FieldStep:
         self._solver = FieldSolver(
             field_model(scenario), point_sources(scenario), scenario.field.initial_phi()
         )
-        self._network = SensorNetwork.of(scenario)
-        self._noise = SensorNoise.of(scenario)
+        self._readings = FieldReadings.of(scenario)
 
     @property
     def step(self) -> int:
@@ -37,16 +36,16 @@ class FieldStep:
         return self._solver.step
 
     def state(self) -> FieldSnapshot:
-        """The field at ``t_k``: the network's readings (flat, row-major) and metrics.
+        """The field at ``t_k``: the sensors' readings (flat, row-major) and metrics.
 
-        ``nx``, ``ny`` are the sensor network's subdivisions (``SensorNetwork.subdivisions``):
-        the PDE grid's unless ``sensing.network_x``/``network_y`` make it coarser. The
-        readings carry the sensor noise of step k (``sensing.noise_std``); the metrics are
-        exact.
+        The readings are ``FieldReadings``': the sensor network's, or with ``sensing.onboard``
+        on every interior node's; ``nx``, ``ny`` are their grid's subdivisions
+        (``FieldReadings.subdivisions``). They carry the sensor noise of step k
+        (``sensing.noise_std``); the metrics are exact.
         """
         metrics = self._solver.metrics()
-        nx, ny = self._network.subdivisions
-        readings = self._noise.apply(self._network.read(self._solver.phi), self._solver.step)
+        nx, ny = self._readings.subdivisions
+        readings = self._readings.read(self._solver.phi, self._solver.step)
         return FieldSnapshot(
             step=self._solver.step,
             t=self._solver.t,
