@@ -7,9 +7,10 @@ from pathlib import Path
 
 import pytest
 from fodiff_bringup.bag import read_run
-from fodiff_bringup.launch import run_in_process
+from fodiff_bringup.launch import run_in_process, run_processes
 from fodiff_core import driver
 from fodiff_core.scenario import Scenario, SensingSettings
+from fodiff_testing.processes import NODE_PROCESSES
 from fodiff_testing.runs import assert_identical, headless, short
 
 pytestmark = pytest.mark.ros
@@ -62,6 +63,17 @@ def test_onboard_sensing_over_a_noisy_9x9_network_over_dds_and_its_bag_equal_hea
     assert outcome.complete, outcome.failures
     assert_identical(outcome.result, reference)
     assert_identical(read_run(bag, scenario), reference)
+
+
+@pytest.mark.slow
+@NODE_PROCESSES
+def test_onboard_sensing_over_a_9x9_network_gives_the_headless_numbers_node_per_process() -> None:
+    scenario = _sensing(network_x=9, network_y=9, onboard="footprint", noise_std=0.05)
+    reference = driver.run(scenario)
+    outcome = run_processes(scenario, wall_timeout=180.0)
+    assert outcome.failures == []
+    assert outcome.complete
+    assert_identical(outcome.result, reference)
 
 
 def test_an_open_loop_path_gives_the_headless_numbers_over_dds() -> None:
