@@ -91,7 +91,7 @@
       network_y: 0  # sensors per column of the network; network_y + 1 must divide field.ny; 0 = every interior node (field.ny - 1)
       noise_std: 0.0  # standard deviation of the Gaussian noise on every sensor reading, concentration (amount per area); 0 = exact readings
       noise_seed: 0  # seed of the sensor noise (with the step number)
-      onboard: "off"  # spray law's reading: off (network mean, section 4.5), the robot's own, from the network's readings: at its position (point, bilinear) or their mean over a disc footprint
+      onboard: "off"  # spray law's reading: off (network mean, section 4.5), the robot's own, of the PDE grid's nodes whatever the network: at its position (point, bilinear) or their mean over a disc footprint
       onboard_radius: 0.05  # radius of the onboard footprint, length (no node inside: the point reading)
     robots:
       count: 4  # number of robots m

@@ -399,9 +399,9 @@ class SensingSettings:
     onboard: str = setting(
         "off",
         "str",
-        "spray law's reading: off (network mean, section 4.5), the robot's own, from the "
-        "network's readings: at its position (point, bilinear) or their mean over a disc "
-        "footprint",
+        "spray law's reading: off (network mean, section 4.5), the robot's own, of the PDE "
+        "grid's nodes whatever the network: at its position (point, bilinear) or their mean "
+        "over a disc footprint",
         choices=("off", "point", "footprint"),
     )
     onboard_radius: float = setting(
