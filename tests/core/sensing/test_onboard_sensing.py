@@ -149,8 +149,12 @@ def test_onboard_on_keeps_the_networks_readings_noise_included(network):
     readings = FieldReadings.of(on)
     assert np.array_equal(readings.of_network(every_node.sensors), network_state.sensors)
     assert (every_node.nx, every_node.ny) == (30, 30)
-    exact = FieldStep(short("static")).state().sensors
-    assert np.all(every_node.sensors != exact)  # every node noisy, the network's and the others'
+    # the other nodes: the field (0 at t = 0) plus noise of their own, seeded (seed, step, 1)
+    expected = np.random.default_rng([3, 0, 1]).normal(0.0, 0.05, (29, 29))
+    expected[readings.network.among_nodes] = network_state.sensors.reshape(
+        readings.network.layout.ny - 1, -1
+    )
+    assert np.array_equal(every_node.sensors, expected.ravel())
     if network == 0:  # the full network: FieldState as with onboard off, bit for bit
         assert np.array_equal(every_node.sensors, network_state.sensors)
 

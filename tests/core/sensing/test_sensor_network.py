@@ -53,6 +53,16 @@ def test_a_9x9_network_reads_every_third_node_of_the_29x29_grid():
     assert np.array_equal(network.read(phi), expected)
 
 
+def test_the_network_picks_its_sensors_out_of_every_interior_node():
+    scenario = _with_network(Scenario(), 9, 4)
+    network = SensorNetwork.of(scenario)
+    phi = _phi_after(scenario, 3)
+    nodes = phi[1:-1, 1:-1]
+    assert np.array_equal(network.pick(nodes.ravel()), network.read(phi))
+    assert np.array_equal(network.pick(nodes), network.read(phi))
+    assert np.array_equal(nodes[network.among_nodes].ravel(), network.read(phi))
+
+
 def test_field_state_carries_the_network():
     step = FieldStep(_with_network(Scenario(), 9, 9))
     snapshot = step.state()

@@ -41,6 +41,14 @@ def test_a_steps_noise_depends_on_the_seed_and_the_step_only():
     assert not np.array_equal(SensorNoise(0.1, 5).apply(np.zeros(5), 9), late_first)
 
 
+def test_a_stream_draws_noise_of_its_own_and_none_is_the_networks():
+    network = SensorNoise(0.1, 4).apply(np.zeros(5), 9)
+    assert np.array_equal(network, np.random.default_rng([4, 9]).normal(0.0, 0.1, 5))
+    onboard = SensorNoise(0.1, 4, (1,)).apply(np.zeros(5), 9)
+    assert np.array_equal(onboard, np.random.default_rng([4, 9, 1]).normal(0.0, 0.1, 5))
+    assert not np.any(onboard == network)
+
+
 def test_the_field_publishes_noisy_readings_and_exact_metrics():
     exact = FieldStep(short("static")).state()
     noisy = FieldStep(_noisy(0.2, 1)).state()
