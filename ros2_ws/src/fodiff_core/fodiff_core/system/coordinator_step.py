@@ -13,7 +13,7 @@ import numpy.typing as npt
 from fodiff_core.coverage import Assignment, SensorLayout, cell_polygons, cells
 from fodiff_core.errors import ParameterError, StepOrderError
 from fodiff_core.scenario import Scenario
-from fodiff_core.sensing import OnboardSensor, SensorNetwork
+from fodiff_core.sensing import FieldReadings, OnboardSensor
 from fodiff_core.system.builders import sensor_area
 from fodiff_core.system.snapshots import (
     CellPolygons,
@@ -63,11 +63,14 @@ class CoordinatorStep:
         """Lay out the scenario's sensor network (``sensing``).
 
         Each sensor weighs the area of its network cell in the masses and centroids (eqs.
-        12-13); the means reach the controllers in the PDE grid's nodal unit whatever the
-        network (``control.unit``).
+        12-13). With ``sensing.onboard`` on, FieldState reads every interior node of the PDE
+        grid: the network's sensors are taken from them, and the robots' own readings
+        interpolate them all (``FieldReadings``, ``OnboardSensor``). The means reach the
+        controllers in the PDE grid's nodal unit whatever the network (``control.unit``).
         """
         self.scenario = scenario
-        network = SensorNetwork.of(scenario)
+        self._readings = FieldReadings.of(scenario)
+        network = self._readings.network
         self._layout = SensorLayout(network.positions(), network.area)
         self._scale = {"nodal": sensor_area(scenario), "density": 1.0}[scenario.control.unit]
         self._onboard = OnboardSensor.of(scenario)
@@ -129,7 +132,8 @@ class CoordinatorStep:
         Args:
             partition: This step's ``partition``; a robot missing from it is dropped
                 (lost) and its held centroid forgotten.
-            sensors: phi at the sensors, flat row-major (FieldState.concentration).
+            sensors: FieldState's readings, flat row-major (FieldState.concentration): the
+                network's, or every interior node's with ``sensing.onboard`` on.
 
         Raises:
             StepOrderError: ``partition`` is for another step than the expected one.
@@ -140,16 +144,20 @@ class CoordinatorStep:
         ids = partition.ids
         layout = self._layout
         robots, labels = partition.assignment.robots, partition.assignment.labels
-        phi = np.asarray(sensors, dtype=np.float64).reshape(-1)
-        if phi.shape != layout.area.shape:
-            raise ParameterError(f"sensors has {phi.size} values; expected {layout.area.size}")
+        readings_in = np.asarray(sensors, dtype=np.float64).reshape(-1)
+        nx, ny = self._readings.subdivisions
+        if readings_in.size != (nx - 1) * (ny - 1):
+            raise ParameterError(
+                f"sensors has {readings_in.size} values; expected {(nx - 1) * (ny - 1)}"
+            )
+        phi = self._readings.of_network(readings_in)
         weights = cells.weights(phi, layout.area)
         mass = cells.masses(weights, labels, len(ids))  # eq. (12)
         # sensing.onboard: each robot's own reading replaces its cell's disc mean.
         if self._onboard is None:
             readings = cells.disc_means(phi, partition.discs)
         else:
-            readings = self._onboard.read(phi, robots).tolist()
+            readings = self._onboard.read(readings_in, robots).tolist()
         # Python floats (bit-exact): indexing numpy arrays robot by robot cost more than the
         # statistics, between processes, and m numpy scalars cost more than m floats.
         masses = mass.tolist()
@@ -193,7 +201,7 @@ class CoordinatorStep:
 
         Args:
             step: k; must follow the previous call's step.
-            sensors: phi at the sensors, flat row-major (FieldState.concentration).
+            sensors: FieldState's readings, flat row-major (FieldState.concentration).
             positions: Position at ``t_k`` of each live robot, by id; a robot missing here
                 is dropped (lost) and its held centroid forgotten.
 
