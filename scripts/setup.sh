@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Set up fodiff on a machine that has Python 3.10-3.13 with venv, a C/C++ compiler and cmake:
 # create .venv, install the pinned requirements (ROS 2 Kilted from PyPI wheels), build the
-# colcon workspace. Idempotent: a second run with nothing changed only checks stamps.
+# colcon workspace, byte-compile its sources. Idempotent: a second run with nothing changed
+# only checks stamps and bytecode.
 #
 # Usage: scripts/setup.sh [--force]      (--force rebuilds even when the stamps match)
 # Environment: FODIFF_PYTHON=/path/to/python3 picks the interpreter for a new .venv.
@@ -97,4 +98,10 @@ if [ "$force" = 1 ] || [ "$(cat "$build_stamp" 2>/dev/null)" != "$build_hash" ];
   fi
   echo "$build_hash" > "$build_stamp"
 fi
+# --- bytecode ----------------------------------------------------------------------------
+# As pip does for the wheels: with PYTHONDONTWRITEBYTECODE set (as on some machines) Python
+# would compile fodiff's sources again in every process. Only new or changed files are
+# compiled; a file changed later is compiled in memory until the next setup.
+"$venv/bin/python" -m compileall -q "$ws/src" "$ws/install" "$root/scripts" >&2 \
+  || fail "python -m compileall found a source it cannot compile (listed above)"
 say "ready: 'source scripts/env.sh' enters the environment"

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import shutil
 import subprocess
@@ -194,8 +195,11 @@ INSTALLING = "setup: installing pinned requirements into .venv (first time: abou
 BUILDING = "setup: building the workspace with colcon"
 
 
+COMPILE = "compileall -q"  # the byte-compiling of the sources, every run (changed files only)
+
+
 def _calls(log: Path) -> list[str]:
-    """The tools called since the last look (``pip install``, ``colcon build``)."""
+    """The tools called since the last look (``pip install``, ``colcon build``, compileall)."""
     calls = log.read_text().splitlines()
     log.write_text("")
     return calls
@@ -206,14 +210,14 @@ def test_setup_a_second_time_changes_nothing_and_says_it_is_ready(tmp_path: Path
     first = _setup_prepared(root)
     assert first.returncode == 0, first.stderr
     assert first.stdout.splitlines() == [INSTALLING, BUILDING, READY]
-    assert _calls(log) == ["pip install", "colcon build"]
+    assert _calls(log) == ["pip install", "colcon build", COMPILE]
     stamps = {path: path.stat().st_mtime_ns for path in root.rglob("*.sha256")}
     assert len(stamps) == 2  # the requirements' and the build's
     second = _setup_prepared(root)
     assert second.returncode == 0, second.stderr
     assert second.stdout.splitlines() == [READY]
     assert second.stderr == ""
-    assert _calls(log) == []  # no pip, no colcon
+    assert _calls(log) == [COMPILE]  # no pip, no colcon
     assert {path: path.stat().st_mtime_ns for path in root.rglob("*.sha256")} == stamps
 
 
@@ -224,7 +228,7 @@ def test_setup_force_installs_and_builds_again(tmp_path: Path) -> None:
     forced = _setup_prepared(root, "--force")
     assert forced.returncode == 0, forced.stderr
     assert forced.stdout.splitlines() == [INSTALLING, BUILDING, READY]
-    assert _calls(log) == ["pip install", "colcon build"]
+    assert _calls(log) == ["pip install", "colcon build", COMPILE]
 
 
 def test_setup_builds_again_when_a_message_changes(tmp_path: Path) -> None:
@@ -237,7 +241,7 @@ def test_setup_builds_again_when_a_message_changes(tmp_path: Path) -> None:
     rebuilt = _setup_prepared(root)
     assert rebuilt.returncode == 0, rebuilt.stderr
     assert rebuilt.stdout.splitlines() == [BUILDING, READY]
-    assert _calls(log) == ["colcon build"]
+    assert _calls(log) == ["colcon build", COMPILE]
 
 
 def test_setup_of_this_checkout_a_second_time_only_checks() -> None:
@@ -257,3 +261,6 @@ def test_setup_of_this_checkout_a_second_time_only_checks() -> None:
     assert completed.stdout.splitlines() == [READY]
     assert len(before) == 2
     assert {path: path.stat().st_mtime_ns for path in stamps} == before
+    # and fodiff's sources are byte-compiled, for processes that may not write bytecode
+    driver = ROOT / "ros2_ws" / "src" / "fodiff_core" / "fodiff_core" / "driver.py"
+    assert Path(importlib.util.cache_from_source(str(driver))).is_file()
