@@ -240,13 +240,19 @@ def run(
     rejoined_actuators: dict[int, RejoinedActuator] = {}  # fresh controllers, own clocks
     robots = actuators.states()  # ActuatorState(0)
     recorder = SeriesRecorder(n_steps, count)
+    # who takes part changes only at these steps: the lists are made again there only
+    changes = {0, *loss.values(), *rejoin.values(), *states_loss.values()}
+    live: list[int] = []
+    in_batch: list[int] = []
+    covered: list[int] = []
     for k in range(n_steps + 1):
-        for robot_id in (i for i, step in rejoin.items() if step == k):  # announced: fresh
-            rejoined_actuators[robot_id] = RejoinedActuator(scenario, robot_id, k)
-            robots[robot_id] = rejoined_actuators[robot_id].state()
-        live = [i for i in range(count) if _live(i, k, loss, rejoin)]
-        in_batch = [i for i in live if i not in rejoined_actuators]
-        covered = [i for i in range(count) if _live(i, k, states_loss, rejoin)]
+        if k in changes:
+            for robot_id in (i for i, step in rejoin.items() if step == k):  # announced: fresh
+                rejoined_actuators[robot_id] = RejoinedActuator(scenario, robot_id, k)
+                robots[robot_id] = rejoined_actuators[robot_id].state()
+            live = [i for i in range(count) if _live(i, k, loss, rejoin)]
+            in_batch = [i for i in live if i not in rejoined_actuators]
+            covered = [i for i in range(count) if _live(i, k, states_loss, rejoin)]
         snapshot = field.state()  # 1. FieldState(k)
         coverage = coordinator.update(  # 2. CoverageState(k)
             k, snapshot.sensors, {robot_id: robots[robot_id].position for robot_id in covered}

@@ -148,6 +148,8 @@ class ActuatorBatch:
         self._open_loop = any(path is not None for path in self._paths)
         self._step = 0
         self._motion: np.ndarray | None = None
+        self._where: list[tuple[float, float]] = []  # positions at t_k, by robot id
+        self._states = self._made_states()
 
     @property
     def step(self) -> int:
@@ -155,23 +157,15 @@ class ActuatorBatch:
         return self._step
 
     def states(self) -> dict[int, ActuatorSnapshot]:
-        """Every robot's ActuatorState(k), by robot id."""
-        robots = self._robots
-        positions, velocities = self._kinematics()
-        sprayed = robots.sprayed.tolist()
-        return {
-            robot_id: ActuatorSnapshot(
-                step=self._step,
-                robot_id=robot_id,
-                position=positions[robot_id],
-                velocity=velocities[robot_id],
-                sprayed=sprayed[robot_id],
-            )
-            for robot_id in range(robots.robots)
-        }
+        """Every robot's ActuatorState(k), by robot id (a new dict, the caller's to change)."""
+        return dict(self._states)
 
-    def _kinematics(self) -> tuple[list[tuple[float, float]], list[tuple[float, float]]]:
-        """Each robot's position and velocity at ``t_k``: its path's, or its dynamics'."""
+    def _made_states(self) -> dict[int, ActuatorSnapshot]:
+        """``states()`` of the robots as they are now (made once a step, in one pass).
+
+        Also keeps each robot's position at ``t_k`` (its path's, or its dynamics'), where
+        ``control`` makes it spray.
+        """
         robots = self._robots
         positions = [(x, y) for x, y in robots.positions.tolist()]
         velocities = [(x, y) for x, y in robots.velocities.tolist()]
@@ -181,7 +175,20 @@ class ActuatorBatch:
                 if path is not None:
                     positions[robot_id] = path.position(t)
                     velocities[robot_id] = path.velocity(t)
-        return positions, velocities
+        self._where = positions
+        step = self._step
+        return {
+            robot_id: ActuatorSnapshot(
+                step=step,
+                robot_id=robot_id,
+                position=position,
+                velocity=velocity,
+                sprayed=sprayed,
+            )
+            for robot_id, (position, velocity, sprayed) in enumerate(
+                zip(positions, velocities, robots.sprayed.tolist(), strict=True)
+            )
+        }
 
     def control(
         self, step: int, coverage: CoverageSnapshot, live: Sequence[int]
@@ -201,18 +208,27 @@ class ActuatorBatch:
         if self._motion is not None:
             raise StepOrderError(f"control called twice at step {step}")
         robots = self._robots
-        positions = robots.positions
-        where = self._kinematics()[0]
+        where = self._where
         if self._enabled:
-            centroids = positions.copy()
-            masses = np.ones(robots.robots)
-            means = np.zeros(robots.robots)
-            for robot_id in live:
-                cell = coverage.cell(robot_id)
-                centroids[robot_id] = cell.centroid
-                masses[robot_id] = cell.mass
-                means[robot_id] = cell.mean
-            command = robots.control(robots.t, centroids, masses, means)
+            # The cells come from a CoverageSnapshot, checked where it was made or received:
+            # not checked again (as ActuatorStep's). A lost row steps on its own position
+            # as centroid, mass 1 and mean 0.
+            cells = [coverage.cell(robot_id) for robot_id in live]
+            if len(cells) == robots.robots and all(
+                cell.robot_id == row for row, cell in enumerate(cells)
+            ):
+                centroids = np.array([cell.centroid for cell in cells], dtype=np.float64)
+                masses = np.array([cell.mass for cell in cells], dtype=np.float64)
+                means = np.array([cell.mean for cell in cells], dtype=np.float64)
+            else:
+                centroids = robots.positions
+                masses = np.ones(robots.robots)
+                means = np.zeros(robots.robots)
+                for robot_id, cell in zip(live, cells, strict=True):
+                    centroids[robot_id] = cell.centroid
+                    masses[robot_id] = cell.mass
+                    means[robot_id] = cell.mean
+            command = robots.command(robots.t, centroids, masses, means)
             self._motion, rates = command.motion, command.spray_rates.tolist()
             if self._open_loop:  # the paths move those robots, not the motion law
                 for robot_id, path in enumerate(self._paths):
@@ -242,4 +258,5 @@ class ActuatorBatch:
             self._robots.move(self._motion)
         self._motion = None
         self._step += 1
+        self._states = self._made_states()
         return self.states()
