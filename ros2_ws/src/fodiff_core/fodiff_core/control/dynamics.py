@@ -132,15 +132,18 @@ class Dynamics:
         return ORDERS[self.order]
 
 
+_FEW_COORDINATES = 16  # up to 8 robots: checked as Python floats
+
+
 def _inside(points: np.ndarray) -> bool:
     """Whether every coordinate lies in [0, 1] (False for NaN).
 
-    Cheaper than numpy's clip and masks: two reductions, or for one robot two Python floats
-    (numpy's reductions over two entries cost more than the step's arithmetic).
+    Cheaper than numpy's clip and masks: two reductions, or for a few robots a loop over
+    Python floats (numpy's reductions over a few entries cost more than the step's
+    arithmetic).
     """
-    if points.size == 2:
-        x, y = points.ravel().tolist()
-        return bool(0.0 <= x <= 1.0 and 0.0 <= y <= 1.0)
+    if points.size <= _FEW_COORDINATES:
+        return all(0.0 <= value <= 1.0 for value in points.ravel().tolist())
     return bool(points.min() >= 0.0 and points.max() <= 1.0)
 
 

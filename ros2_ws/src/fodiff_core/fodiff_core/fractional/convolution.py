@@ -128,18 +128,18 @@ class SOEConvolution:
     def push(self, sample: FloatArray) -> None:
         """Shift the exact window; the sample leaving it enters every exponential state."""
         rows, terms, size = self._rows, self._terms, self._size
-        if rows.shape[0] > terms:
-            leaving = rows[terms].copy()
+        self._states *= self._ratios
+        if rows.shape[0] > terms:  # the oldest window row enters the states, then shifts out
+            self._states += rows[terms]
             if rows.shape[0] > terms + 1:
                 rows[terms:-1] = rows[terms + 1 :]
             rows[-1, :size] = sample.ravel()
         elif size == rows.shape[1]:
-            leaving = sample.reshape(size)
+            self._states += sample.reshape(size)
         else:  # a scalar sample, stored with a zero column
             leaving = self._incoming
             leaving[:size] = sample.ravel()
-        self._states *= self._ratios
-        self._states += leaving
+            self._states += leaving
         self._count += 1
         self._cached = None
         if self._count % _FLUSH_EVERY == 0:
