@@ -161,6 +161,11 @@ class RobotBatch:
         x, y = self._velocity[robot].tolist()
         return (x, y)
 
+    def rows_xy(self) -> tuple[list[tuple[float, float]], list[tuple[float, float]]]:
+        """Every row's position and velocity at ``t_k`` as pairs of Python floats."""
+        positions = [(x, y) for x, y in self._position.tolist()]
+        return positions, [(x, y) for x, y in self._velocity.tolist()]
+
     @property
     def sprayed(self) -> np.ndarray:
         """Neutraliser spent so far, ``(robots,)``."""

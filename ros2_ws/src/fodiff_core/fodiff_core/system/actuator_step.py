@@ -146,6 +146,7 @@ class ActuatorBatch:
             else []
         )
         self._open_loop = any(path is not None for path in self._paths)
+        self._ids = list(range(self._robots.robots))
         self._step = 0
         self._motion: np.ndarray | None = None
         self._where: list[tuple[float, float]] = []  # positions at t_k, by robot id
@@ -167,8 +168,7 @@ class ActuatorBatch:
         ``control`` makes it spray.
         """
         robots = self._robots
-        positions = [(x, y) for x, y in robots.positions.tolist()]
-        velocities = [(x, y) for x, y in robots.velocities.tolist()]
+        positions, velocities = robots.rows_xy()
         if self._open_loop:
             t = self._step * self.scenario.field.dt
             for robot_id, path in enumerate(self._paths):
@@ -213,9 +213,11 @@ class ActuatorBatch:
             # The cells come from a CoverageSnapshot, checked where it was made or received:
             # not checked again (as ActuatorStep's). A lost row steps on its own position
             # as centroid, mass 1 and mean 0.
-            cells = [coverage.cell(robot_id) for robot_id in live]
-            if len(cells) == robots.robots and all(
-                cell.robot_id == row for row, cell in enumerate(cells)
+            cells = coverage.cells
+            if (  # every robot live and in the coverage, in id order: the usual case
+                len(cells) == len(self._ids)
+                and list(live) == self._ids
+                and all(row == cell.robot_id for row, cell in zip(self._ids, cells, strict=True))
             ):
                 centroids = np.array([cell.centroid for cell in cells], dtype=np.float64)
                 masses = np.array([cell.mass for cell in cells], dtype=np.float64)
@@ -224,7 +226,8 @@ class ActuatorBatch:
                 centroids = robots.positions
                 masses = np.ones(robots.robots)
                 means = np.zeros(robots.robots)
-                for robot_id, cell in zip(live, cells, strict=True):
+                for robot_id in live:
+                    cell = coverage.cell(robot_id)
                     centroids[robot_id] = cell.centroid
                     masses[robot_id] = cell.mass
                     means[robot_id] = cell.mean
