@@ -168,7 +168,8 @@ class CoordinatorNode(LockstepNode):
             step = self.core.step
             self._admit_joining(step)
             positions = self.positions.get(step, {})
-            if not self.live.issubset(positions):
+            # The count first: a full subset test on every robot's state is O(m^2) a step.
+            if len(positions) < len(self.live) or not self.live.issubset(positions):
                 return
             live_positions = {i: positions[i].position for i in sorted(self.live)}
             partition = self.partition

@@ -202,7 +202,9 @@ class FieldNode(LockstepNode):
         self._advance_if_complete()
 
     def _advance_if_complete(self) -> None:
-        if self.phase is not Phase.WAITING or not self.live.issubset(self.sprays):
+        sprays, live = self.sprays, self.live
+        # The count first: a full subset test on every robot's spray is O(m^2) a step.
+        if self.phase is not Phase.WAITING or len(sprays) < len(live) or not live <= sprays.keys():
             return
         if self.core.step >= self.last_step:
             self.phase = Phase.DONE
