@@ -29,11 +29,6 @@ HELD = ""  # ``refusal``: a restarted robot's message, held until its old writer
 # The node name the ROS graph gives an endpoint whose participant's node list has not arrived
 # yet (rmw_dds_common): discovery lags, as for an endpoint not in the graph at all.
 UNKNOWN_NODE = "_NODE_NAME_UNKNOWN_"
-# Wall seconds an unpinned topic waits for a writer's node name to be discovered before it
-# takes the message unpinned: a new node learns the other participants' node lists some
-# milliseconds after their writers, and an impostor's spray taken unnamed would be taken.
-NAME_WAIT = 1.0
-NAME_PAUSE = 0.005
 
 
 def _never_called(message: Any, info: Any) -> None:
@@ -66,8 +61,8 @@ class WriterPins:
     def refusal(self, topic: str, data: bytes) -> str | None:
         """Why the message ``data`` just received on ``topic`` is refused; None: take it.
 
-        While nothing is pinned, a writer whose node is not known yet (discovery lags) is
-        waited for up to ``NAME_WAIT``; one still unnamed then is taken but not pinned. A new
+        A writer not in the ROS graph yet, or whose node is not known yet (discovery lags), is
+        taken but not pinned. A new
         writer of the robot's own node while another is pinned (the robot restarted before
         it was declared lost) is held until ``release``: refused for now, not counted.
         """
@@ -79,9 +74,7 @@ class WriterPins:
             return None
         name = self._node_of(topic, gid)
         if pin is None and name is None:
-            name = self._named(topic, gid)
-            if name is None:
-                return None
+            return None
         if name != self._expected[topic]:
             return f"writer {gid.hex()} belongs to node {name!r}, not {self._expected[topic]!r}"
         if pin is None:
@@ -126,16 +119,6 @@ class WriterPins:
                 return None
             else:
                 time.sleep(TAKE_PAUSE)
-
-    def _named(self, topic: str, gid: bytes) -> str | None:
-        """The node of writer ``gid`` once discovery names it, or None after ``NAME_WAIT``."""
-        deadline = time.monotonic() + NAME_WAIT
-        while time.monotonic() < deadline:
-            time.sleep(NAME_PAUSE)
-            name = self._node_of(topic, gid)
-            if name is not None:
-                return name
-        return None
 
     def _node_of(self, topic: str, gid: bytes) -> str | None:
         for endpoint in self._node.get_publishers_info_by_topic(topic):
