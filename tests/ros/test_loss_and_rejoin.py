@@ -21,7 +21,7 @@ from fodiff_testing.runs import assert_identical
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
-TIMEOUT = 4.0  # lockstep.timeout: a loss stalls the run 2 T of wall time (2 s: too short loaded)
+TIMEOUT = 2.0  # lockstep.timeout: the stall a loss costs is 2 T of wall time
 KILLED = 2
 KILL_STEP = 300  # t = 1.5 s, control on since t = 1.0 s
 
