@@ -140,13 +140,9 @@ class ActuatorBatch:
         )
         # motion.path = waypoints, circle, line: each robot is where its path is (open loop),
         # as in ActuatorStep; the spray laws stay closed-loop.
-        self._paths = (
-            [robot_path(scenario, robot_id) for robot_id in range(self._robots.robots)]
-            if self._enabled
-            else []
-        )
-        self._open_loop = any(path is not None for path in self._paths)
         self._ids = list(range(self._robots.robots))
+        paths = [robot_path(scenario, i) for i in self._ids] if self._enabled else []
+        self._paths = {robot_id: path for robot_id, path in enumerate(paths) if path is not None}
         self._step = 0
         self._motion: np.ndarray | None = None
         self._where: list[tuple[float, float]] = []  # positions at t_k, by robot id
@@ -169,12 +165,10 @@ class ActuatorBatch:
         """
         robots = self._robots
         positions, velocities = robots.rows_xy()
-        if self._open_loop:
-            t = self._step * self.scenario.field.dt
-            for robot_id, path in enumerate(self._paths):
-                if path is not None:
-                    positions[robot_id] = path.position(t)
-                    velocities[robot_id] = path.velocity(t)
+        t = self._step * self.scenario.field.dt
+        for robot_id, path in self._paths.items():
+            positions[robot_id] = path.position(t)
+            velocities[robot_id] = path.velocity(t)
         self._where = positions
         step = self._step
         return {
@@ -233,10 +227,8 @@ class ActuatorBatch:
                     means[robot_id] = cell.mean
             command = robots.command(robots.t, centroids, masses, means)
             self._motion, rates = command.motion, command.spray_rates.tolist()
-            if self._open_loop:  # the paths move those robots, not the motion law
-                for robot_id, path in enumerate(self._paths):
-                    if path is not None:
-                        self._motion[robot_id] = 0.0
+            for robot_id in self._paths:  # the paths move those robots, not the motion law
+                self._motion[robot_id] = 0.0
         else:
             self._motion, rates = np.zeros((robots.robots, 2)), [0.0] * robots.robots
         return [
