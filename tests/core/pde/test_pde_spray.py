@@ -94,8 +94,9 @@ def test_a_batch_of_sprays_gives_each_spray_its_own_footprint_bit_for_bit(kind):
 def test_the_gaussian_is_the_outer_product_of_the_normalised_axis_gaussians():
     shape = SprayShape(sigma=0.05)
     x, y = 0.71, 0.02
-    gx = GRID.weights_x() * np.exp(-0.5 * ((GRID.x() - x) / shape.sigma) ** 2)
-    gy = GRID.weights_y() * np.exp(-0.5 * ((GRID.y() - y) / shape.sigma) ** 2)
+    exponent = -0.5 / shape.sigma**2
+    gx = np.exp((GRID.x() - x) ** 2 * exponent) * GRID.weights_x()
+    gy = np.exp((GRID.y() - y) ** 2 * exponent) * GRID.weights_y()
     np.testing.assert_array_equal(
         footprint(GRID, shape, (x, y)), np.outer(gy / gy.sum(), gx / gx.sum())
     )

@@ -196,19 +196,19 @@ class FieldSolver:
         for number in spraying:  # adding 0 changes nothing: rate 0 is not spread
             _check_spray(number, positions[number], rates[number])
         memory, prepared_inflow = self._next_inputs()
-        inflow = prepared_inflow.copy()  # the prepared inputs stay whole if this step fails
+        rhs = memory + prepared_inflow[self._free]  # a new array: the prepared inputs stay
         if spraying:
             # eq. (10): sum_i g(x, y; l_i) u_si, g normalised to a unit discrete integral
-            inflow += spray_inflow(
+            rhs += spray_inflow(
                 self.model.grid,
                 self.model.spray_shape,
                 [positions[number] for number in spraying],
                 [rates[number] for number in spraying],
-            )
+            )[self._free]
         if forcing is not None:
-            inflow += self._weights * _node_array("forcing", forcing, self._shape).ravel()
-
-        rhs = memory + inflow[self._free]
+            rhs += (self._weights * _node_array("forcing", forcing, self._shape).ravel())[
+                self._free
+            ]
         if self._constant is not None:
             rhs += self._constant
         phi = self._solve(rhs)

@@ -61,8 +61,8 @@ class Spray:
         check_real("rate", self.rate, high=0.0)
 
 
-# m positions (x, y arrays) -> the (m, ny + 1, nx + 1) amount shares of their sprays
-Footprints = Callable[[Grid, SprayShape, FloatArray, FloatArray], FloatArray]
+# m positions ((m, 2) array of x, y) -> the (m, ny + 1, nx + 1) amount shares of their sprays
+Footprints = Callable[[Grid, SprayShape, FloatArray], FloatArray]
 
 
 class _Nodes(NamedTuple):
@@ -75,6 +75,7 @@ class _Nodes(NamedTuple):
     weights: FloatArray
     xy: FloatArray  # x then y
     weights_xy: FloatArray  # weights_x then weights_y
+    axis_of_xy: IntArray  # 0 (x) for the x nodes of ``xy``, then 1 (y)
 
 
 @lru_cache(maxsize=16)
@@ -89,6 +90,7 @@ def _nodes(grid: Grid) -> _Nodes:
         grid.node_weights(),
         np.concatenate([x, y]),
         np.concatenate([weights_x, weights_y]),
+        np.repeat(np.arange(2), (x.size, y.size)),
     )
     for array in arrays:
         array.setflags(write=False)
@@ -101,51 +103,50 @@ def _nodes(grid: Grid) -> _Nodes:
 # bit for bit whatever the other rows.
 
 
-def _gaussian_factors(
-    grid: Grid, shape: SprayShape, x: FloatArray, y: FloatArray
-) -> tuple[FloatArray, FloatArray]:
-    """The gaussian's axis factors ``(gx, gy)``, ``(m, nx + 1)`` and ``(m, ny + 1)``.
+def _gaussian_factors(grid: Grid, shape: SprayShape, xy: FloatArray) -> FloatArray:
+    """The gaussian's axis factors, not normalised: ``(m, nx + ny + 2)``, gx then gy.
 
     Separable: g = gx(x) gy(y), so the discrete integral factorises too. Both axes in one
-    ``(m, nx + ny + 2)`` array: the same arithmetic per element in half the numpy calls.
+    array: the same arithmetic per element in half the numpy calls.
     """
     nodes = _nodes(grid)
-    columns = grid.nx + 1
-    where = np.empty((x.size, columns + grid.ny + 1))
-    where[:, :columns] = x[:, np.newaxis]
-    where[:, columns:] = y[:, np.newaxis]
-    both = nodes.weights_xy * np.exp(-0.5 * ((nodes.xy - where) / shape.sigma) ** 2)
-    gx, gy = both[:, :columns], both[:, columns:]
+    both = nodes.xy - xy.take(nodes.axis_of_xy, axis=1)
+    np.square(both, out=both)
+    both *= -0.5 / shape.sigma**2
+    np.exp(both, out=both)
+    both *= nodes.weights_xy
+    return both
+
+
+def _gaussian(grid: Grid, shape: SprayShape, xy: FloatArray) -> FloatArray:
+    both = _gaussian_factors(grid, shape, xy)
+    gx, gy = both[:, : grid.nx + 1], both[:, grid.nx + 1 :]
     gx /= gx.sum(axis=1, keepdims=True)
     gy /= gy.sum(axis=1, keepdims=True)
-    return gx, gy
-
-
-def _gaussian(grid: Grid, shape: SprayShape, x: FloatArray, y: FloatArray) -> FloatArray:
-    gx, gy = _gaussian_factors(grid, shape, x, y)
     return gy[:, :, np.newaxis] * gx[:, np.newaxis, :]
 
 
-def _nearest_nodes(grid: Grid, x: FloatArray, y: FloatArray) -> tuple[IntArray, ...]:
+def _nearest_nodes(grid: Grid, xy: FloatArray) -> tuple[IntArray, ...]:
     """Indices (spray, row, column) of each spray's nearest node."""
-    rows = np.rint(y * grid.ny).astype(np.intp)
-    columns = np.rint(x * grid.nx).astype(np.intp)
-    return np.arange(x.size), rows, columns
+    rows = np.rint(xy[:, 1] * grid.ny).astype(np.intp)
+    columns = np.rint(xy[:, 0] * grid.nx).astype(np.intp)
+    return np.arange(len(xy)), rows, columns
 
 
-def _delta(grid: Grid, shape: SprayShape, x: FloatArray, y: FloatArray) -> FloatArray:
+def _delta(grid: Grid, shape: SprayShape, xy: FloatArray) -> FloatArray:
     del shape
-    shares = np.zeros((x.size, *grid.shape))
-    shares[_nearest_nodes(grid, x, y)] = 1.0
+    shares = np.zeros((len(xy), *grid.shape))
+    shares[_nearest_nodes(grid, xy)] = 1.0
     return shares
 
 
-def _disc(grid: Grid, shape: SprayShape, x: FloatArray, y: FloatArray) -> FloatArray:
+def _disc(grid: Grid, shape: SprayShape, xy: FloatArray) -> FloatArray:
     nodes = _nodes(grid)
+    x, y = xy[:, 0], xy[:, 1]
     dx = nodes.x[np.newaxis, np.newaxis, :] - x[:, np.newaxis, np.newaxis]
     dy = nodes.y[np.newaxis, :, np.newaxis] - y[:, np.newaxis, np.newaxis]
     inside = dx**2 + dy**2 <= shape.radius**2
-    inside[_nearest_nodes(grid, x, y)] = True
+    inside[_nearest_nodes(grid, xy)] = True
     shares: FloatArray = np.where(inside, nodes.weights, 0.0)
     shares /= shares.sum(axis=(1, 2), keepdims=True)
     return shares
@@ -163,27 +164,31 @@ def footprints(
     The density g itself is ``footprints / grid.node_weights()``.
     """
     xy = np.array(positions, dtype=np.float64).reshape(-1, 2)
-    return SPRAY_SHAPES[shape.kind](grid, shape, xy[:, 0], xy[:, 1])
+    return SPRAY_SHAPES[shape.kind](grid, shape, xy)
 
 
-# m positions (x, y arrays) and rates -> sum_i rate_i w g_i, flat (ny + 1) * (nx + 1)
-Inflow = Callable[[Grid, SprayShape, FloatArray, FloatArray, FloatArray], FloatArray]
+# m positions ((m, 2) array) and rates -> sum_i rate_i w g_i, flat (ny + 1) * (nx + 1)
+Inflow = Callable[[Grid, SprayShape, FloatArray, FloatArray], FloatArray]
 
 
 def _gaussian_inflow(
-    grid: Grid, shape: SprayShape, x: FloatArray, y: FloatArray, rates: FloatArray
+    grid: Grid, shape: SprayShape, xy: FloatArray, rates: FloatArray
 ) -> FloatArray:
-    # sum_i (rate_i gy_i) outer gx_i: 2 (m, n) factors, never the (m, ny + 1, nx + 1) shares
-    gx, gy = _gaussian_factors(grid, shape, x, y)
-    gy *= rates[:, np.newaxis]
+    # sum_i rate_i / (sx_i sy_i) gy_i outer gx_i: the (m, n) factors, normalised by one
+    # scale per spray, never the (m, ny + 1, nx + 1) shares
+    both = _gaussian_factors(grid, shape, xy)
+    columns = grid.nx + 1
+    gx, gy = both[:, :columns], both[:, columns:]
+    sums = np.add.reduceat(both, (0, columns), axis=1)
+    gy *= (rates / (sums[:, 0] * sums[:, 1]))[:, np.newaxis]
     inflow: FloatArray = np.einsum("iy,ix->yx", gy, gx).ravel()
     return inflow
 
 
 def _footprint_inflow(
-    grid: Grid, shape: SprayShape, x: FloatArray, y: FloatArray, rates: FloatArray
+    grid: Grid, shape: SprayShape, xy: FloatArray, rates: FloatArray
 ) -> FloatArray:
-    shares = SPRAY_SHAPES[shape.kind](grid, shape, x, y)
+    shares = SPRAY_SHAPES[shape.kind](grid, shape, xy)
     inflow: FloatArray = np.einsum("i,ij->j", rates, shares.reshape(rates.size, -1))
     return inflow
 
@@ -203,7 +208,7 @@ def spray_inflow(
     xy = np.array(positions, dtype=np.float64).reshape(-1, 2)
     weights = np.array(rates, dtype=np.float64)
     inflow = _INFLOWS.get(shape.kind, _footprint_inflow)
-    return inflow(grid, shape, xy[:, 0], xy[:, 1], weights)
+    return inflow(grid, shape, xy, weights)
 
 
 def footprint(grid: Grid, shape: SprayShape, position: tuple[float, float]) -> FloatArray:
