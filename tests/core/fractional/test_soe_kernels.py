@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import pytest
-from fodiff_core.fractional import grunwald_soe, power_law_soe
+from fodiff_core.fractional import ExponentialSum, grunwald_soe, power_law_soe
+from fodiff_core.fractional import soe as soe_fit
 from fodiff_core.fractional.soe import grunwald_weights
+from numpy.typing import NDArray
 
 
 @pytest.mark.parametrize("exponent", [0.7, 0.5, 0.3, 0.1, 0.01])
@@ -38,6 +42,38 @@ def test_grunwald_soe_matches_the_weights_at_every_lag(
     exact = grunwald_weights(order, lags + 1)[1:]
     error = np.max(np.abs(soe(np.arange(1.0, lags + 1)) / exact - 1.0))
     assert error <= tolerance
+
+
+FITS = [
+    (soe_fit._power_law_soe, 0.7, 0.004, 6.0, 1e-9),  # the field's kernel of the static preset
+    (soe_fit._power_law_soe, 0.1, 0.004, 24.0, 1e-9),  # a FOPI integral's
+    (soe_fit._power_law_soe, 0.3, 0.004, 1e4, 1e-12),
+    (soe_fit._power_law_soe, 0.5, 0.004, 600.0, 1e-6),
+    (soe_fit._grunwald_soe, 0.9, 1.0, 1500.0, 1e-9),
+    (soe_fit._grunwald_soe, 0.3, 1.0, 1e5, 1e-12),
+]
+
+
+@pytest.mark.parametrize(("fit", "window"), [(fit, window) for fit, *window in FITS])
+def test_the_coarse_check_of_a_candidate_changes_no_bit_of_the_fit(
+    monkeypatch: pytest.MonkeyPatch, fit: Any, window: list[float]
+) -> None:
+    # every 16th grid point refutes most candidates early; a coarse error of 0 refutes none,
+    # and the whole grid decides every candidate, as the fit did before the coarse check
+    def fitted() -> ExponentialSum:
+        result: ExponentialSum = fit.__wrapped__(*window)  # past the cache
+        return result
+
+    coarse = fitted()
+    relative_error = soe_fit._relative_error
+
+    def whole_grid_only(soe: ExponentialSum, times: NDArray[np.float64], exact: Any) -> float:
+        return relative_error(soe, times, exact) if times.size == soe_fit._GRID_POINTS else 0.0
+
+    monkeypatch.setattr(soe_fit, "_relative_error", whole_grid_only)
+    whole = fitted()
+    assert np.array_equal(coarse.rates, whole.rates)
+    assert np.array_equal(coarse.weights, whole.weights)
 
 
 def test_order_one_kernels_are_one_exact_exponential() -> None:

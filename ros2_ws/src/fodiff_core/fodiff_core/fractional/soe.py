@@ -33,6 +33,8 @@ from fodiff_core.errors import FodiffError, check_real
 FloatArray = NDArray[np.float64]
 _GRID_POINTS = 2000
 _MAX_REFINEMENTS = 40
+_COARSE_STRIDE = 16
+_EPS = float(np.finfo(np.float64).eps)
 
 
 @dataclass(frozen=True, eq=False)
@@ -50,7 +52,10 @@ class ExponentialSum:
     def __call__(self, t: ArrayLike) -> FloatArray:
         """Evaluate the sum at the times ``t`` (any shape)."""
         times = np.asarray(t, dtype=np.float64)
-        result: FloatArray = np.exp(-np.multiply.outer(times, self.rates)) @ self.weights
+        # (-t) r is -(t r) exactly; one matrix, exponentiated in place (a few hundred KB
+        # each on the SOE fit's grid: every fresh one costs its page faults)
+        exponents = np.multiply.outer(-times, self.rates)
+        result: FloatArray = np.exp(exponents, out=exponents) @ self.weights
         return result
 
     def __len__(self) -> int:
@@ -107,6 +112,10 @@ def _gauss_rule(
     return np.clip(nodes, 0.0, None) * scale, norm0**2 * vectors[0] ** 2
 
 
+def _relative_error(soe: ExponentialSum, times: FloatArray, exact: FloatArray) -> float:
+    return float(np.max(np.abs(soe(times) - exact) / exact))
+
+
 def _laplace_soe(
     a: float,
     log_phi: Callable[[FloatArray], FloatArray],
@@ -120,9 +129,21 @@ def _laplace_soe(
     t_min, t_max, tol = window
     grid = np.geomspace(t_min, t_max, _GRID_POINTS)
     exact = kernel(grid)
+    coarse_grid, coarse_exact = grid[::_COARSE_STRIDE].copy(), exact[::_COARSE_STRIDE].copy()
 
-    def error(soe: ExponentialSum) -> float:
-        return float(np.max(np.abs(soe(grid) - exact) / exact))
+    def within(soe: ExponentialSum, bound: float) -> bool:
+        """Whether the relative error on the grid is <= ``bound``.
+
+        Most candidates fail, and every 16th grid point shows it at a 16th of the cost. A
+        coarse error counts as a failure only above ``bound`` by more than the round-off of
+        the sum (positive terms: its points may differ from the whole grid's in the last
+        bits, as numpy blocks the product); otherwise the whole grid decides, so the SOE
+        chosen is the same bit for bit.
+        """
+        slack = 16.0 * len(soe) * _EPS
+        if _relative_error(soe, coarse_grid, coarse_exact) > bound + slack:
+            return False
+        return _relative_error(soe, grid, exact) <= bound
 
     log_s_max = float(np.log(gammainccinv(a, tol / 8.0) / t_min))  # upper tail <= tol/8
     log_s_far = float(np.log(tol / 8.0 / t_max))  # e^{-t s} = 1 - O(tol/8)
@@ -141,7 +162,7 @@ def _laplace_soe(
     h = 1.0
     for _ in range(_MAX_REFINEMENTS):
         rates, weights = lattice(h)
-        if error(_frozen(rates, weights)) <= tol / 4.0:
+        if within(_frozen(rates, weights), tol / 4.0):
             break
         h *= 0.9
     else:
@@ -152,7 +173,7 @@ def _laplace_soe(
         soe = _frozen(
             np.concatenate((nodes, rates[~small])), np.concatenate((masses, weights[~small]))
         )
-        if error(soe) <= 0.9 * tol:
+        if within(soe, 0.9 * tol):
             return soe
     raise FodiffError(f"SOE compression did not reach tolerance {tol} (a = {a})")
 
