@@ -6,8 +6,9 @@ import json
 
 from fodiff_testing.processes import SCRIPTS, run_python
 
-# Imported by the ROS layouts, the bag tools, the reports or rarely used core options; a
-# headless run of a preset needs none of them (docs/design-notes.md, "Core speed").
+# Imported by the ROS layouts, the bag tools, the reports or rarely used core options (the
+# sparse LU of Robin and Dirichlet walls); a headless run of a preset needs none of them
+# (docs/design-notes.md, "Core speed").
 NOT_FOR_HEADLESS = (
     "rclpy",
     "fodiff_msgs",
@@ -19,6 +20,7 @@ NOT_FOR_HEADLESS = (
     "scipy.interpolate",
     "scipy.optimize",
     "scipy.signal",
+    "scipy.sparse.linalg",
 )
 
 RUN_AND_LIST_MODULES = f"""

@@ -22,7 +22,6 @@ import numpy.typing as npt
 import scipy.sparse as sp
 from scipy.linalg import cholesky_banded
 from scipy.linalg.lapack import dpbtrs
-from scipy.sparse.linalg import splu
 
 from fodiff_core.errors import FodiffError
 from fodiff_core.pde.boundary import Boundary
@@ -82,6 +81,8 @@ def banded_cholesky_solve(system: sp.spmatrix) -> LinearSolve:
 
 def sparse_lu_solve(system: sp.spmatrix) -> LinearSolve:
     """Factorise ``system`` once (any walls); the solve is two sparse triangular sweeps."""
+    from scipy.sparse.linalg import splu  # noqa: PLC0415 (slow import; Robin and Dirichlet walls only)
+
     # the symmetric pattern suits the minimum-degree ordering of A^T + A
     solve: LinearSolve = splu(sp.csc_matrix(system), permc_spec="MMD_AT_PLUS_A").solve
     return solve
