@@ -7,15 +7,15 @@ Run (inside the environment, ``source scripts/env.sh``)::
     python benchmarks/bench_startup.py --against /tmp/base     # and a checkout of another commit
     python benchmarks/bench_startup.py --durations 0.2,6,24    # also longer runs
 
-Each measurement is a fresh process running ``fodiff_bringup.system.main`` as
-``scripts/run_system.py`` does (the script's ``_bootstrap`` only checks that it runs inside
-the environment), with its CPU time read at its first line ("interpreter": Python, site and
-the .pth files, re-executions included, as Linux keeps a process's CPU time across
-``execve``), after the imports, around the construction of the step objects the driver makes
-("set-up": ``FieldStep``, ``CoordinatorStep``, ``ActuatorBatch``) and at the end of ``main``
-(the rest: parsing, the scenario, the steps, the table). "exit" is the interpreter's
-shutdown: the whole process's user + system time, read by the parent, minus the end of
-``main``.
+Each measurement is a fresh process running the tree's ``scripts/run_system.py`` (its
+imports, then its ``main()``; its ``_bootstrap`` is left out, as it only checks that the
+script runs inside the environment). Its CPU time is read at its first line ("interpreter":
+Python, site and the .pth files, re-executions included, as Linux keeps a process's CPU time
+across ``execve``), after the script's imports, around the construction of the step objects
+the driver makes ("set-up": ``FieldStep``, ``CoordinatorStep``, ``ActuatorBatch``) and at
+the end of ``main`` (the rest: parsing, the scenario, the steps, the table). "exit" is the
+interpreter's shutdown: the whole process's user + system time, read by the parent, minus
+the end of ``main``.
 
 ``--against`` measures the packages of another source tree (``git worktree add --detach
 /tmp/base main``) in the environment that tree's ``scripts/env.sh`` would give: without the
@@ -42,8 +42,9 @@ _MARK = "STARTUP "
 _CHILD = f"""
 import time
 started = time.process_time()
-import json, sys
-from fodiff_bringup import system
+import json, runpy, sys, types
+sys.modules["_bootstrap"] = types.ModuleType("_bootstrap")  # inside the environment already
+script = runpy.run_path(sys.argv[1], run_name="run_system")  # its imports, not its main()
 imported = time.process_time()
 from fodiff_core import driver
 spent = [0.0]
@@ -59,7 +60,8 @@ def clocked(make):
 
 for name in ("FieldStep", "CoordinatorStep", "ActuatorBatch"):
     setattr(driver, name, clocked(getattr(driver, name)))
-code = system.main(sys.argv[1:])
+sys.argv = sys.argv[1:]
+code = script["main"]()
 ended = time.process_time()
 print({_MARK!r} + json.dumps(
     {{"code": code, "started": started, "imported": imported, "set_up": spent[0], "ended": ended}}
@@ -86,9 +88,10 @@ def _environment(tree: Path | None) -> dict[str, str]:
 
 def measure(tree: Path | None, duration: float) -> dict[str, float]:
     """The parts of one ``run_system --headless --duration`` process on ``tree``'s packages."""
+    script = (tree or ROOT) / "scripts" / "run_system.py"
     before = _children_cpu()
     completed = subprocess.run(
-        [sys.executable, "-c", _CHILD, "--headless", "--duration", str(duration)],
+        [sys.executable, "-c", _CHILD, str(script), "--headless", "--duration", str(duration)],
         env=_environment(tree),
         capture_output=True,
         text=True,

@@ -6,10 +6,17 @@
 
 from __future__ import annotations
 
+import gc
 import sys
 
-import _bootstrap  # noqa: F401  (sets up if needed and re-executes inside the environment)
-from fodiff_bringup.system import main as run_system
+# The imports build some 100,000 objects that live to the end: no collections while they
+# do, and frozen once they are done, the collector walks them neither in the run nor at exit.
+gc.disable()
+import _bootstrap  # noqa: E402, F401  (sets up if needed and re-executes inside the environment)
+from fodiff_bringup.system import main as run_system  # noqa: E402
+
+gc.freeze()
+gc.enable()
 
 
 def main() -> int:

@@ -7,7 +7,6 @@ the core's headless driver (``--headless``); all three give the same numbers.
 from __future__ import annotations
 
 import argparse
-import gc
 import signal
 import sys
 import time
@@ -235,9 +234,6 @@ def _run(
     previous = signal.signal(signal.SIGTERM, interrupt)
     try:
         if options.headless:
-            # Everything made so far (the modules, the scenario) lives to the end: frozen,
-            # the collector walks it neither in the run's full collections nor at exit.
-            gc.freeze()
             outcome = Outcome(driver.run(scenario, progress=progress.headless), True)
         else:
             outcome = run_on_graph(options, scenario, progress, tuning, live)
