@@ -23,8 +23,11 @@ fail() { echo "setup: $*" >&2; exit 1; }
 say() { echo "setup: $*"; }
 
 # --- the machine ----------------------------------------------------------------------------
+# The ROS wheels' .pth starts every Python of the venv twice, to put their libraries on
+# LD_LIBRARY_PATH, unless its guard is set: the checks and the byte-compiling load none.
+no_ros_libs() { _ROS_WHEELS_BOOTSTRAP_COMPLETE=1 "$@"; }
 python_ok() {  # the ROS 2 Kilted wheels exist for CPython 3.10 to 3.13
-  "$1" -c 'import sys, venv; sys.exit(0 if (3, 10) <= sys.version_info[:2] <= (3, 13) else 1)' \
+  no_ros_libs "$1" -c 'import sys, venv; sys.exit(0 if (3, 10) <= sys.version_info[:2] <= (3, 13) else 1)' \
     >/dev/null 2>&1
 }
 pick_python() {
@@ -102,6 +105,6 @@ fi
 # As pip does for the wheels: with PYTHONDONTWRITEBYTECODE set (as on some machines) Python
 # would compile fodiff's sources again in every process. Only new or changed files are
 # compiled; a file changed later is compiled in memory until the next setup.
-"$venv/bin/python" -m compileall -q "$ws/src" "$ws/install" "$root/scripts" >&2 \
+no_ros_libs "$venv/bin/python" -m compileall -q "$ws/src" "$ws/install" "$root/scripts" >&2 \
   || fail "python -m compileall found a source it cannot compile (listed above)"
 say "ready: 'source scripts/env.sh' enters the environment"
