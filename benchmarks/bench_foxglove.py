@@ -36,8 +36,9 @@ from typing import Any, NamedTuple
 
 import websockets
 from bench_system import StepClock
-from fodiff_bringup.foxglove_server import LiveServer, ServeOptions, served_topics
+from fodiff_bringup.foxglove_server import LiveServer
 from fodiff_bringup.launch import run_in_process
+from fodiff_bringup.serve_options import ServeOptions, served_topics
 from fodiff_core.scenario import Scenario, preset
 from fodiff_core.system import FieldSnapshot
 

@@ -14,6 +14,7 @@ NOT_FOR_HEADLESS = (
     "rclpy",
     "fodiff_msgs",
     "fodiff_bringup.launch",
+    "foxglove",
     "rosbags",
     "mcap",
     "matplotlib",

@@ -10,8 +10,9 @@ from typing import Any, ClassVar
 
 import pytest
 from fodiff_bringup import launch
-from fodiff_bringup.foxglove_server import LiveServer, ServeOptions
+from fodiff_bringup.foxglove_server import LiveServer
 from fodiff_bringup.live_view import DisplayThrottle, LiveViewNode
+from fodiff_bringup.serve_options import ServeOptions
 from fodiff_core.scenario import Scenario, preset
 from fodiff_ros.convert import step_nanoseconds
 from fodiff_ros.executors import make_executor

@@ -19,14 +19,9 @@ from fodiff_ros.runner import bound_cleanup, end_cleanup
 from rclpy.context import Context
 from rclpy.executors import ExternalShutdownException
 
-from fodiff_bringup.foxglove_server import (
-    LiveServer,
-    ServeError,
-    ServeOptions,
-    add_address_options,
-    served_topics,
-)
+from fodiff_bringup.foxglove_server import LiveServer, ServeError
 from fodiff_bringup.live_view import LiveViewNode
+from fodiff_bringup.serve_options import ServeOptions, add_address_options, served_topics
 
 EXIT_USAGE = 2
 EXIT_INTERRUPTED = 130

@@ -25,7 +25,8 @@ from foxglove.websocket import (
 )
 
 from fodiff_bringup.bag import records, topic_types
-from fodiff_bringup.foxglove_server import LiveServer, ServeError, ServeOptions, Subscriptions
+from fodiff_bringup.foxglove_server import LiveServer, ServeError, Subscriptions
+from fodiff_bringup.serve_options import ServeOptions
 
 EXIT_USAGE = 2
 EXIT_INTERRUPTED = 130

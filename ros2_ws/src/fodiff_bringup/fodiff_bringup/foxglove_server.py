@@ -11,15 +11,12 @@ which makes the app show a playback bar (``playbackControl``).
 
 from __future__ import annotations
 
-import argparse
 import threading
 import time
 from collections import Counter
-from collections.abc import Iterable, Iterator
-from dataclasses import dataclass
+from collections.abc import Iterable
 
 import foxglove
-from fodiff_ros.graph import graph_topics
 from foxglove import Channel, Context, Schema
 from foxglove.websocket import (
     Capability,
@@ -30,8 +27,8 @@ from foxglove.websocket import (
     WebSocketServer,
 )
 
-DEFAULT_HOST = "127.0.0.1"  # this machine only: the server has no authentication
-DEFAULT_PORT = 8765  # Foxglove's default for ws://localhost:8765
+from fodiff_bringup.serve_options import ServeOptions
+
 MESSAGE_ENCODING = "cdr"
 SCHEMA_ENCODING = "ros2msg"
 # Wall seconds between two time broadcasts. The SDK queues them with the control messages,
@@ -40,12 +37,6 @@ SCHEMA_ENCODING = "ros2msg"
 TIME_PERIOD = 0.05
 # Messages queued per client before the oldest is dropped (FieldState: 7 KB each).
 BACKLOG = 4096
-
-
-def served_topics(robot_count: int) -> Iterator[tuple[str, str]]:
-    """(topic, ROS type) of every topic the graph of ``robot_count`` robots publishes."""
-    for topic in graph_topics(robot_count).values():
-        yield topic.name, topic.type_name
 
 
 class ServeError(Exception):
@@ -58,47 +49,6 @@ def message_definition(type_name: str) -> str:
 
     definition, _ = fodiff_typestore().generate_msgdef(type_name, ros_version=2)
     return definition
-
-
-@dataclass(frozen=True)
-class ServeOptions:
-    """Where the server listens."""
-
-    host: str = DEFAULT_HOST
-    port: int = DEFAULT_PORT  # 0: any free port
-
-
-def add_address_options(parser: argparse.ArgumentParser, prefix: str) -> None:
-    """Add ``{prefix}port`` and ``{prefix}host``, the server's address, to ``parser``."""
-    parser.add_argument(
-        f"{prefix}port",
-        type=int,
-        default=DEFAULT_PORT,
-        help=f"port of the Foxglove server (default {DEFAULT_PORT}; 0: any free port)",
-    )
-    parser.add_argument(
-        f"{prefix}host",
-        default=DEFAULT_HOST,
-        help=f"address the Foxglove server binds (default {DEFAULT_HOST}: this machine only; "
-        "0.0.0.0 serves every network, unauthenticated)",
-    )
-
-
-def add_serve_options(parser: argparse.ArgumentParser, what: str) -> None:
-    """Add ``--foxglove``, ``--foxglove-port`` and ``--foxglove-host`` to ``parser``."""
-    parser.add_argument(
-        "--foxglove",
-        action="store_true",
-        help=f"serve {what} to the Foxglove app over WebSocket (ws://localhost:8765)",
-    )
-    add_address_options(parser, "--foxglove-")
-
-
-def serve_options(options: argparse.Namespace) -> ServeOptions | None:
-    """The server the command line asks for (None: no ``--foxglove``)."""
-    if not options.foxglove:
-        return None
-    return ServeOptions(options.foxglove_host, options.foxglove_port)
 
 
 class Subscriptions(ServerListener):

@@ -32,7 +32,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 from fodiff_bringup.bag import records, topic_types
 from fodiff_bringup.foxglove_replay import replay_served
-from fodiff_bringup.foxglove_server import add_serve_options, serve_options
+from fodiff_bringup.serve_options import add_serve_options, serve_options
 
 OTHER_TOPICS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST,

@@ -13,7 +13,7 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 from types import FrameType
-from typing import TextIO
+from typing import TYPE_CHECKING, TextIO
 
 from fodiff_core import driver
 from fodiff_core.driver import RunResult, paper_table
@@ -24,14 +24,11 @@ from fodiff_ros.errors import TuningError
 from fodiff_ros.events import refusals, robot_changes
 from fodiff_ros.tuning import Tuning
 
-from fodiff_bringup.foxglove_server import (
-    LiveServer,
-    ServeError,
-    add_serve_options,
-    serve_options,
-    served_topics,
-)
 from fodiff_bringup.outcome import Outcome
+from fodiff_bringup.serve_options import add_serve_options, serve_options, served_topics
+
+if TYPE_CHECKING:
+    from fodiff_bringup.foxglove_server import LiveServer
 
 
 def interrupt(signum: int, frame: FrameType | None) -> None:
@@ -201,12 +198,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         )
         return 2
     serve = serve_options(options)
-    try:
-        live = None if serve is None else LiveServer(serve, served_topics(scenario.robots.count))
-    except ServeError as err:
-        print(f"run_system: {err}", file=sys.stderr)
-        return 2
-    if live is not None:
+    live = None
+    if serve is not None:  # the Foxglove SDK (a native extension) only for --foxglove
+        from fodiff_bringup.foxglove_server import LiveServer, ServeError  # noqa: PLC0415
+
+        try:
+            live = LiveServer(serve, served_topics(scenario.robots.count))
+        except ServeError as err:
+            print(f"run_system: {err}", file=sys.stderr)
+            return 2
         print(f"run_system: serving every topic to Foxglove at {live.url}", file=sys.stderr)
     try:
         return _run(options, scenario, tuning, live)
