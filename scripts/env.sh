@@ -23,6 +23,18 @@ else
     *":$VIRTUAL_ENV:"*) ;;
     *) export AMENT_PREFIX_PATH="$VIRTUAL_ENV${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}" ;;
   esac
+  # The ROS wheels' .pth (ros_wheels_bootstrapper) re-executes every Python process once,
+  # to start it again with the wheels' libraries on LD_LIBRARY_PATH, unless its guard
+  # variable says that is done: put them there and set the guard, one interpreter start
+  # (about 20 ms) less in every process, colcon's own set-up script among them.
+  for _fodiff_libs in "$VIRTUAL_ENV/lib" "$VIRTUAL_ENV"/lib/python3*/site-packages/ros_*.libs; do
+    case ":${LD_LIBRARY_PATH:-}:" in
+      *":$_fodiff_libs:"*) ;;
+      *) [ -d "$_fodiff_libs" ] && export LD_LIBRARY_PATH="$_fodiff_libs${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}" ;;
+    esac
+  done
+  unset _fodiff_libs
+  export _ROS_WHEELS_BOOTSTRAP_COMPLETE=1
   COLCON_CURRENT_PREFIX="$_fodiff_root/ros2_ws/install"
   if [ -n "${ZSH_VERSION:-}" ]; then
     . "$_fodiff_root/ros2_ws/install/setup.zsh"
@@ -31,19 +43,7 @@ else
     . "$_fodiff_root/ros2_ws/install/setup.bash"
   fi
   unset COLCON_CURRENT_PREFIX
-  # The ROS wheels' .pth (ros_wheels_bootstrapper) re-executes every Python process once,
-  # to start it again with the wheels' libraries on LD_LIBRARY_PATH, unless its guard
-  # variable says that is done: put them there and set the guard, one interpreter start
-  # (about 20 ms) less in every process.
-  for _fodiff_libs in "$VIRTUAL_ENV/lib" "$VIRTUAL_ENV"/lib/python3*/site-packages/ros_*.libs; do
-    case ":${LD_LIBRARY_PATH:-}:" in
-      *":$_fodiff_libs:"*) ;;
-      *) [ -d "$_fodiff_libs" ] && export LD_LIBRARY_PATH="$_fodiff_libs${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}" ;;
-    esac
-  done
   export LD_LIBRARY_PATH="${LD_LIBRARY_PATH%:}"  # colcon's trailing ':' (this directory)
-  unset _fodiff_libs
-  export _ROS_WHEELS_BOOTSTRAP_COMPLETE=1
   export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
   export RMW_IMPLEMENTATION="${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
   # One BLAS thread per process: the matrices of a step are small, and the graph runs
