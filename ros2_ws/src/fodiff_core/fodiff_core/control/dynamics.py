@@ -136,14 +136,16 @@ _FEW_COORDINATES = 16  # up to 8 robots: checked as Python floats
 
 
 def _inside(points: np.ndarray) -> bool:
-    """Whether every coordinate lies in [0, 1] (False for NaN).
+    """Whether every coordinate lies in [0, 1]; True only if it does (NaN aside, see below).
 
-    Cheaper than numpy's clip and masks: two reductions, or for a few robots a loop over
-    Python floats (numpy's reductions over a few entries cost more than the step's
-    arithmetic).
+    Cheaper than numpy's clip and masks: two reductions, or for a few robots ``min`` and
+    ``max`` of Python floats (numpy's reductions over a few entries cost more than the
+    step's arithmetic). A NaN may read as inside: ``integrate``'s clipping would leave it
+    and the other, inside, coordinates as they are, so the result is the same.
     """
     if points.size <= _FEW_COORDINATES:
-        return all(0.0 <= value <= 1.0 for value in points.ravel().tolist())
+        values = points.ravel().tolist()
+        return bool(min(values) >= 0.0 and max(values) <= 1.0)
     return bool(points.min() >= 0.0 and points.max() <= 1.0)
 
 
@@ -156,7 +158,9 @@ def integrate(
     operation is row by row, so each row gets the bits of that robot integrated alone.
     """
     wanted = dynamics.law.requested_velocity(u, velocity, dt, dynamics.h_acc)
-    new_velocity = np.array(saturate(wanted, dynamics.h_vel), dtype=np.float64)
+    new_velocity = saturate(wanted, dynamics.h_vel)
+    if new_velocity is u:  # the input itself (first order, within the bounds): not shared
+        new_velocity = u.copy()
     moved = position + dt * new_velocity
     if _inside(moved):  # no wall touched, the usual case
         return moved, new_velocity

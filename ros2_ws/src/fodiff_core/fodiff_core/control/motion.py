@@ -20,10 +20,12 @@ from fodiff_core.errors import check_choice, check_real
 from fodiff_core.fractional import ExactHistory, HistoryMode, IntegralSpec, make_integral
 from fodiff_core.scenario.laws import check_law_params
 
-FORMS: Mapping[str, Callable[[np.ndarray], np.ndarray | float]] = MappingProxyType(
+#: The forms of the law, by name: ``(masses, forces) -> forces`` scaled, ``(robots,)`` and
+#: ``(robots, 2)``.
+FORMS: Mapping[str, Callable[[np.ndarray, np.ndarray], np.ndarray]] = MappingProxyType(
     {
-        "mass": lambda mass: mass,  # eq. (23)
-        "plain": lambda mass: 1.0,  # eq. (19)-(20)
+        "mass": lambda masses, forces: masses[:, np.newaxis] * forces,  # eq. (23)
+        "plain": lambda masses, forces: forces,  # eq. (19)-(20): the scale 1
     }
 )
 
@@ -97,6 +99,4 @@ class MotionLaw:
         error = centroids - positions
         integral = self._integral.advance(error)
         gains = self.gains
-        scale = self._scale(masses[:, np.newaxis])
-        force: np.ndarray = scale * (gains.hp * error + gains.hi * integral)
-        return force  # eq. (19) / eq. (23)
+        return self._scale(masses, gains.hp * error + gains.hi * integral)  # eq. (19) / (23)

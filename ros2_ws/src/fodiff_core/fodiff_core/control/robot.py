@@ -12,7 +12,7 @@ with ``t_k >= t_on`` (section 5.2: control starts at 1.0 s).
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import NamedTuple
@@ -163,8 +163,10 @@ class RobotBatch:
 
     def rows_xy(self) -> tuple[list[tuple[float, float]], list[tuple[float, float]]]:
         """Every row's position and velocity at ``t_k`` as pairs of Python floats."""
-        positions = [(x, y) for x, y in self._position.tolist()]
-        return positions, [(x, y) for x, y in self._velocity.tolist()]
+        return (
+            list(map(tuple, self._position.tolist())),
+            list(map(tuple, self._velocity.tolist())),
+        )
 
     @property
     def sprayed(self) -> np.ndarray:
@@ -221,7 +223,7 @@ class RobotBatch:
         """``control`` for inputs its caller has checked (finite float64 of the shapes)."""
         if self._controlled:
             raise StepOrderError(f"control called twice at step {self._step}; call advance first")
-        if abs(t_k - self.t) > _TIME_TOLERANCE * self.dt:
+        if abs(t_k - self._step * self.dt) > _TIME_TOLERANCE * self.dt:
             raise StepOrderError(
                 f"t_k = {t_k!r} is not the robot's time {self.t!r} (step {self._step})"
             )
@@ -357,11 +359,13 @@ class Robot:
         target = check_point("centroid", centroid)
         return self.command(t_k, target, check_real("mass", mass), check_real("mean", mean))
 
-    def command(self, t_k: float, centroid: ArrayLike, mass: float, mean: float) -> Command:
+    def command(
+        self, t_k: float, centroid: Sequence[float] | np.ndarray, mass: float, mean: float
+    ) -> Command:
         """``control`` for inputs its caller has checked (a finite 2-vector, finite floats)."""
-        centroids = np.array((centroid,), dtype=np.float64)
-        masses, means = np.array((mass,), dtype=np.float64), np.array((mean,), dtype=np.float64)
-        motion, rates = self._batch.command(t_k, centroids, masses, means)
+        x, y = centroid
+        inputs = np.array(((x, y, mass, mean),), dtype=np.float64)  # one array, three views
+        motion, rates = self._batch.command(t_k, inputs[:, :2], inputs[:, 2], inputs[:, 3])
         return Command(motion[0], rates.item())
 
     def advance(self, u_l: ArrayLike) -> None:

@@ -140,10 +140,10 @@ class SprayLaw:
         gains = self.gains
         raw = self._law.rate(means)
         rates = np.where(raw > 0.0, 0.0, raw)  # neutralise only (min(raw, 0), -0.0 kept)
-        spent = -rates * self._dt
         if gains.capacity == math.inf:  # unlimited: nothing to cut
-            self._sprayed += spent
+            self._sprayed -= rates * self._dt  # += -rates dt, bit for bit, one array op less
             return rates
+        spent = -rates * self._dt
         remaining = self.remaining
         within = spent < remaining
         if within.all():

@@ -8,7 +8,6 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-import numpy.typing as npt
 
 from fodiff_core.control import Robot, RobotBatch
 from fodiff_core.errors import StepOrderError, check_int
@@ -68,7 +67,7 @@ class ActuatorStep:
         )
 
     def control(
-        self, step: int, centroid: npt.ArrayLike, mass: float, mean: float
+        self, step: int, centroid: Sequence[float] | np.ndarray, mass: float, mean: float
     ) -> SprayCommandData:
         """Compute motion (eq. 20/23) and spray (eq. 26) at ``t_k`` from the robot's cell.
 
@@ -171,14 +170,9 @@ class ActuatorBatch:
             velocities[robot_id] = path.velocity(t)
         self._where = positions
         step = self._step
+        # positional arguments: a frozen dataclass is made a third faster so (8 a step)
         return {
-            robot_id: ActuatorSnapshot(
-                step=step,
-                robot_id=robot_id,
-                position=position,
-                velocity=velocity,
-                sprayed=sprayed,
-            )
+            robot_id: ActuatorSnapshot(step, robot_id, position, velocity, sprayed)
             for robot_id, (position, velocity, sprayed) in enumerate(
                 zip(positions, velocities, robots.sprayed.tolist(), strict=True)
             )
@@ -208,14 +202,14 @@ class ActuatorBatch:
             # not checked again (as ActuatorStep's). A lost row steps on its own position
             # as centroid, mass 1 and mean 0.
             cells = coverage.cells
-            if (  # every robot live and in the coverage, in id order: the usual case
-                len(cells) == len(self._ids)
-                and list(live) == self._ids
-                and all(row == cell.robot_id for row, cell in zip(self._ids, cells, strict=True))
-            ):
-                centroids = np.array([cell.centroid for cell in cells], dtype=np.float64)
-                masses = np.array([cell.mass for cell in cells], dtype=np.float64)
-                means = np.array([cell.mean for cell in cells], dtype=np.float64)
+            ids = self._ids
+            # every robot live and in the coverage, in id order: the usual case, one array
+            # (centroid, mass, mean) a row and three views of it
+            if [cell.robot_id for cell in cells] == ids and list(live) == ids:
+                inputs = np.array(
+                    [(*cell.centroid, cell.mass, cell.mean) for cell in cells], dtype=np.float64
+                )
+                centroids, masses, means = inputs[:, :2], inputs[:, 2], inputs[:, 3]
             else:
                 centroids = robots.positions
                 masses = np.ones(robots.robots)
@@ -232,13 +226,7 @@ class ActuatorBatch:
         else:
             self._motion, rates = np.zeros((robots.robots, 2)), [0.0] * robots.robots
         return [
-            SprayCommandData(
-                step=step,
-                robot_id=robot_id,
-                position=where[robot_id],
-                rate=rates[robot_id],
-            )
-            for robot_id in live
+            SprayCommandData(step, robot_id, where[robot_id], rates[robot_id]) for robot_id in live
         ]
 
     def advance(self) -> dict[int, ActuatorSnapshot]:

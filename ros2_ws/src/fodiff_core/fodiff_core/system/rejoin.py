@@ -9,8 +9,9 @@ the same class, so both layouts give the same numbers through a rejoin.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Sequence
 
-import numpy.typing as npt
+import numpy as np
 
 from fodiff_core.errors import check_int
 from fodiff_core.scenario import Scenario
@@ -55,7 +56,7 @@ class RejoinedActuator:
         return self._shifted(self._core.state())
 
     def control(
-        self, step: int, centroid: npt.ArrayLike, mass: float, mean: float
+        self, step: int, centroid: Sequence[float] | np.ndarray, mass: float, mean: float
     ) -> SprayCommandData:
         """``ActuatorStep.control`` at graph step ``step`` (SprayCommand(k))."""
         command = self._core.control(step - self.start, centroid, mass, mean)
