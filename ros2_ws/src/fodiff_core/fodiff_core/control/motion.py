@@ -97,6 +97,13 @@ class MotionLaw:
         ``(robots,)``, as ``RobotBatch.control`` checks them.
         """
         error = centroids - positions
-        integral = self._integral.advance(error)
+        return self.force_of(error, self._integral.advance(error), masses)
+
+    def force_of(self, error: np.ndarray, integral: np.ndarray, masses: np.ndarray) -> np.ndarray:
+        """The forces for the errors ``lbar - l`` and their integral ``D^{-beta}`` at this step.
+
+        For a caller that steps the integral itself (``RobotBatch``, stacked with the spray
+        law's): the law's own integral is then not pushed.
+        """
         gains = self.gains
         return self._scale(masses, gains.hp * error + gains.hi * integral)  # eq. (19) / (23)

@@ -22,10 +22,11 @@ from numpy.typing import ArrayLike
 
 from fodiff_core.control.checks import check_point
 from fodiff_core.control.dynamics import Dynamics, integrate
-from fodiff_core.control.laws import motion_law, spray_law
-from fodiff_core.control.motion import MotionGains
-from fodiff_core.control.spray import SprayGains
+from fodiff_core.control.laws import ForceLaw, motion_law, spray_law
+from fodiff_core.control.motion import MotionGains, MotionLaw
+from fodiff_core.control.spray import FOPISpray, SprayGains, SprayLaw
 from fodiff_core.errors import ParameterError, StepOrderError, check_finite_array, check_real
+from fodiff_core.fractional.stacked import StackedRLIntegral, stackable
 
 # A time within this fraction of dt of a step time is that step (k * dt rounding).
 _TIME_TOLERANCE = 1e-6
@@ -87,8 +88,33 @@ def _rows(name: str, value: ArrayLike, shape: tuple[int, ...]) -> np.ndarray:
     return array
 
 
+class _Stacked(NamedTuple):
+    """The FOPI motion and spray laws of a batch, whose two integrals are stepped as one."""
+
+    motion: MotionLaw
+    spray: FOPISpray
+    integrals: StackedRLIntegral
+
+
+def _stacked(motion: ForceLaw, spray: SprayLaw, dt: float, robots: int) -> _Stacked | None:
+    """The laws with their integrals stacked, if both are the built-in FOPI laws (or their PI,
+    P forms) and their integrals ``stackable``; None otherwise."""
+    law = spray.law
+    if not (isinstance(motion, MotionLaw) and isinstance(law, FOPISpray)):
+        return None
+    specs = (motion.gains.integral_spec, law.gains.integral_spec)
+    if not stackable(specs, dt):
+        return None
+    return _Stacked(motion, law, StackedRLIntegral(specs, dt, ((robots, 2), (robots,))))
+
+
 class RobotBatch:
-    """The states of ``robots`` robots of the same parameters and their controllers."""
+    """The states of ``robots`` robots of the same parameters and their controllers.
+
+    With the built-in laws and an SOE history (the scenarios' default), the motion and
+    spray integrals of all robots are one ``StackedRLIntegral`` (the laws' own integrals
+    are then not stepped): the same bits, half the numpy calls a step.
+    """
 
     def __init__(
         self,
@@ -124,6 +150,7 @@ class RobotBatch:
         self.robots = robots
         self._motion = motion_law(params.motion, self.dt, robots)  # motion.law
         self._spray = spray_law(params.spray, self.dt, robots)  # spray.law
+        self._stacked = _stacked(self._motion, self._spray, self.dt, robots)
         # Looked up once: command() runs every step.
         self._order = params.dynamics.law
         self._hv = params.motion.hv
@@ -181,11 +208,15 @@ class RobotBatch:
     @property
     def motion_integrals(self) -> np.ndarray:
         """Last values of the motion law's integral ``D^{-beta}(lbar - l)``, ``(robots, 2)``."""
+        if self._stacked is not None:
+            return self._stacked.integrals.values[0]
         return self._motion.integral
 
     @property
     def spray_integrals(self) -> np.ndarray:
         """Last values of the spray law's integral ``D^{-gamma} phibar``, ``(robots,)``."""
+        if self._stacked is not None:
+            return self._stacked.integrals.values[1]
         return self._spray.integral
 
     def is_on(self, t: float) -> bool:
@@ -229,10 +260,18 @@ class RobotBatch:
             )
         if not t_k >= self._on_from:  # control off (is_on)
             command = BatchCommand(np.zeros((self.robots, 2)), np.zeros(self.robots))
-        else:
+        elif self._stacked is None:
             force = self._motion.force(self._position, centroids, masses)
             motion = self._order.viscous_input(force, self._velocity, self._hv)  # eq. (18)
             command = BatchCommand(motion, self._spray.rate(means))
+        else:  # both integrals in one pass, then the laws on their values
+            stacked = self._stacked
+            error = centroids - self._position
+            motion_integral, spray_integral = stacked.integrals.advance((error, means))
+            force = stacked.motion.force_of(error, motion_integral, masses)
+            motion = self._order.viscous_input(force, self._velocity, self._hv)  # eq. (18)
+            rates = self._spray.limit(stacked.spray.rate_of(means, spray_integral))
+            command = BatchCommand(motion, rates)
         self._controlled = True
         return command
 

@@ -94,8 +94,15 @@ class FOPISpray:
 
     def rate(self, means: np.ndarray) -> np.ndarray:
         """Push ``phibar`` at this step and return eq. (26)'s ``u_s`` (of either sign)."""
+        return self.rate_of(means, self._integral.advance(means))
+
+    def rate_of(self, means: np.ndarray, integral: np.ndarray) -> np.ndarray:
+        """Eq. (26)'s ``u_s`` for ``phibar`` and its integral ``D^{-gamma}`` at this step.
+
+        For a caller that steps the integral itself (``RobotBatch``, stacked with the motion
+        law's): the law's own integral is then not pushed.
+        """
         gains = self.gains
-        integral = self._integral.advance(means)
         raw: np.ndarray = -gains.hpr * means - gains.hir * integral  # eq. (26)
         return raw
 
@@ -115,6 +122,11 @@ class SprayLaw:
         self._dt = dt
         self._law = FOPISpray(gains, dt, robots) if law is None else law
         self._sprayed = np.zeros(robots)
+
+    @property
+    def law(self) -> RateLaw:
+        """The law within the limits."""
+        return self._law
 
     @property
     def integral(self) -> np.ndarray:
@@ -137,8 +149,11 @@ class SprayLaw:
 
         ``means`` is a finite float64 ``(robots,)`` array, as ``RobotBatch.control`` checks.
         """
+        return self.limit(self._law.rate(means))
+
+    def limit(self, raw: np.ndarray) -> np.ndarray:
+        """The law's rates ``raw`` of this step within the sign and capacity limits (spent)."""
         gains = self.gains
-        raw = self._law.rate(means)
         rates = np.where(raw > 0.0, 0.0, raw)  # neutralise only (min(raw, 0), -0.0 kept)
         if gains.capacity == math.inf:  # unlimited: nothing to cut
             self._sprayed -= rates * self._dt  # += -rates dt, bit for bit, one array op less
