@@ -205,7 +205,7 @@ class ActuatorBatch:
             ids = self._ids
             # every robot live and in the coverage, in id order: the usual case, one array
             # (centroid, mass, mean) a row and three views of it
-            if [cell.robot_id for cell in cells] == ids and list(live) == ids:
+            if [cell.robot_id for cell in cells] == ids and live == ids:
                 inputs = np.array(
                     [(*cell.centroid, cell.mass, cell.mean) for cell in cells], dtype=np.float64
                 )
