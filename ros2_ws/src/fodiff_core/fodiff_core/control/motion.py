@@ -20,10 +20,12 @@ from fodiff_core.errors import check_choice, check_real
 from fodiff_core.fractional import ExactHistory, HistoryMode, IntegralSpec, make_integral
 from fodiff_core.scenario.laws import check_law_params
 
-FORMS: Mapping[str, Callable[[np.ndarray], np.ndarray | float]] = MappingProxyType(
+#: The forms of the law, by name: ``(masses, forces) -> forces`` scaled, ``(robots,)`` and
+#: ``(robots, 2)``.
+FORMS: Mapping[str, Callable[[np.ndarray, np.ndarray], np.ndarray]] = MappingProxyType(
     {
-        "mass": lambda mass: mass,  # eq. (23)
-        "plain": lambda mass: 1.0,  # eq. (19)-(20)
+        "mass": lambda masses, forces: masses[:, np.newaxis] * forces,  # eq. (23)
+        "plain": lambda masses, forces: forces,  # eq. (19)-(20): the scale 1
     }
 )
 
@@ -95,8 +97,13 @@ class MotionLaw:
         ``(robots,)``, as ``RobotBatch.control`` checks them.
         """
         error = centroids - positions
-        integral = self._integral.advance(error)
+        return self.force_of(error, self._integral.advance(error), masses)
+
+    def force_of(self, error: np.ndarray, integral: np.ndarray, masses: np.ndarray) -> np.ndarray:
+        """The forces for the errors ``lbar - l`` and their integral ``D^{-beta}`` at this step.
+
+        For a caller that steps the integral itself (``RobotBatch``, stacked with the spray
+        law's): the law's own integral is then not pushed.
+        """
         gains = self.gains
-        scale = self._scale(masses[:, np.newaxis])
-        force: np.ndarray = scale * (gains.hp * error + gains.hi * integral)
-        return force  # eq. (19) / eq. (23)
+        return self._scale(masses, gains.hp * error + gains.hi * integral)  # eq. (19) / (23)
