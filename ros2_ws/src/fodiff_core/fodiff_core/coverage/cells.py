@@ -7,6 +7,7 @@ loop over the points in their given order), so equal inputs give bit-identical o
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import NamedTuple, cast
 
 import numpy as np
@@ -30,9 +31,17 @@ def nearest(distance2: FloatArray) -> tuple[IntArray, FloatArray]:
     cell.
     """
     n, m = distance2.shape
-    labels = cast(IntArray, np.argmin(distance2, axis=1))
+    labels = cast(IntArray, distance2.argmin(axis=1))
     # distance2[p, labels[p]] as one flat ``take``: a third of the cost of fancy indexing
-    return labels, distance2.reshape(-1).take(labels + np.arange(0, n * m, m))
+    return labels, distance2.reshape(-1).take(labels + _row_starts(n, m))
+
+
+@lru_cache(maxsize=8)
+def _row_starts(n: int, m: int) -> IntArray:
+    """Flat index of each row's first entry in an ``(n, m)`` matrix (read-only, made once)."""
+    starts = np.arange(0, n * m, m)
+    starts.flags.writeable = False
+    return starts
 
 
 def weights(density: FloatArray, area: FloatArray) -> FloatArray:
@@ -82,11 +91,12 @@ class Discs(NamedTuple):
     Attributes:
         keys: ``(n,)`` each point's cell ``i`` if it lies in ``C_i``, else ``m`` (no disc).
         divisors: Points in each cell's disc, 1 for a cell with none (whose sum is 0, so
-            its mean is 0); Python floats, as the means are divided in Python.
+            its mean is 0); Python ints, as the means are divided in Python (a float
+            divided by an int is divided by the int's exact float).
     """
 
     keys: IntArray
-    divisors: list[float]
+    divisors: list[int]
 
 
 def discs(labels: IntArray, inside: npt.NDArray[np.bool_], m: int) -> Discs:
@@ -97,19 +107,19 @@ def discs(labels: IntArray, inside: npt.NDArray[np.bool_], m: int) -> Discs:
     makes them once.
     """
     keys = cast(IntArray, np.where(inside, labels, m))
-    counts = np.bincount(keys, minlength=m + 1).tolist()
-    return Discs(keys=keys, divisors=[float(max(count, 1)) for count in counts[:m]])
+    counts = np.bincount(keys, minlength=m + 1)[:m]
+    return Discs(keys=keys, divisors=np.maximum(counts, 1).tolist())
 
 
-def disc_means(values: FloatArray, sets: Discs) -> list[float]:
+def disc_means(values: FloatArray, sets: Discs, scale: float = 1.0) -> list[float]:
     """Mean of ``values`` over each cell's points of ``sets`` (phi-bar of section 4.5).
 
     One ``bincount`` adds each disc's points in points order (the points in no disc go to
-    an extra bin, unread); the ``m`` divisions are Python floats, bit for bit numpy's.
-    The mean of an empty set is 0.
+    an extra bin, unread); the ``m`` divisions, and the products by ``scale`` after them,
+    are Python floats, bit for bit numpy's. The mean of an empty set is 0.
     """
     totals = _sum_by(sets.keys, values, len(sets.divisors) + 1).tolist()
-    return [total / divisor for total, divisor in zip(totals, sets.divisors, strict=False)]
+    return [total / divisor * scale for total, divisor in zip(totals, sets.divisors, strict=False)]
 
 
 def cost(weights: FloatArray, distance2: FloatArray) -> float:

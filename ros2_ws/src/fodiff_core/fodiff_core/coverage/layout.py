@@ -89,9 +89,10 @@ class CellStats:
             _frozen(array)
 
 
-@dataclass(frozen=True, eq=False)
-class Assignment:
+class Assignment(NamedTuple):
     """The nearest robot of every sensor (eq. 11) for one set of robot positions.
+
+    A named tuple: the coordinator makes one whenever the robots move (every step).
 
     Attributes:
         robots: ``(m, 2)`` the robot positions.

@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from dataclasses import dataclass
+from collections.abc import Iterable, Mapping
 from functools import partial
 from itertools import count, repeat
+from typing import NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -23,12 +23,12 @@ from fodiff_core.system.snapshots import (
 )
 
 
-@dataclass(frozen=True, eq=False)
-class Partition:
+class Partition(NamedTuple):
     """Step k's cells of the live robots (eq. 11), before phi at ``t_k`` is known.
 
     Everything here depends on the robots' positions only; a step whose robots stand where
-    they stood at the step before shares that step's arrays and polygons.
+    they stood at the step before shares that step's arrays and polygons. A named tuple:
+    the coordinator makes one every step, at a third of the cost of a frozen dataclass.
 
     Attributes:
         step: k.
@@ -72,11 +72,19 @@ class CoordinatorStep:
         self._readings = FieldReadings.of(scenario)
         network = self._readings.network
         self._layout = SensorLayout(network.positions(), network.area)
+        nx, ny = self._readings.subdivisions
+        self._n_readings = (nx - 1) * (ny - 1)  # FieldState's values: every interior node
         self._scale = {"nodal": sensor_area(scenario), "density": 1.0}[scenario.control.unit]
+        self._unit = scenario.control.unit
+        self._dt = scenario.field.dt
         self._onboard = OnboardSensor.of(scenario)
         radius = scenario.coverage.sensing_radius  # r_i of section 4.5, the same for all
         self._radius2 = radius * radius
-        self._centroids: dict[int, Point] = {}
+        # Scenario.is_coverage_step, its three settings read once
+        self._refreshing = scenario.control.enabled
+        self._first_refresh = scenario.control_start_step
+        self._cvt_steps = scenario.cvt_steps
+        self._centroids: dict[int, Point] = {}  # in ``_held_ids`` order
         self._held_ids: tuple[int, ...] = ()  # the ids ``_centroids`` was last filtered for
         self._last: tuple[bytes, Partition] | None = None  # positions and partition of the last
         self._step = 0
@@ -110,19 +118,14 @@ class CoordinatorStep:
         if robots.shape != (len(ids), 2):
             raise ParameterError(f"positions have shape {robots.shape}; expected ({len(ids)}, 2)")
         where = robots.tobytes()
-        if self._last is not None and self._last[0] == where and self._last[1].ids == ids:
-            last = self._last[1]
-            return Partition(step, ids, last.assignment, last.discs, last.polygons)
+        last = self._last
+        if last is not None and last[0] == where and last[1].ids == ids:
+            kept = last[1]
+            return Partition(step, ids, kept.assignment, kept.discs, kept.polygons)
         assignment = self._layout.assign_valid(robots)
         inside = assignment.distance2 < self._radius2
         discs = cells.discs(assignment.labels, inside, len(ids))
-        made = Partition(
-            step=step,
-            ids=ids,
-            assignment=assignment,
-            discs=discs,
-            polygons=CellPolygons(partial(cell_polygons, robots)),
-        )
+        made = Partition(step, ids, assignment, discs, CellPolygons(partial(cell_polygons, robots)))
         self._last = (where, made)
         return made
 
@@ -142,33 +145,29 @@ class CoordinatorStep:
         step = partition.step
         self._check_step(step)
         ids = partition.ids
-        layout = self._layout
         robots, labels = partition.assignment.robots, partition.assignment.labels
         readings_in = np.asarray(sensors, dtype=np.float64).reshape(-1)
-        nx, ny = self._readings.subdivisions
-        if readings_in.size != (nx - 1) * (ny - 1):
+        if readings_in.size != self._n_readings:
             raise ParameterError(
-                f"sensors has {readings_in.size} values; expected {(nx - 1) * (ny - 1)}"
+                f"sensors has {readings_in.size} values; expected {self._n_readings}"
             )
         phi = self._readings.of_network(readings_in)
+        layout = self._layout
         weights = cells.weights(phi, layout.area)
         mass = cells.masses(weights, labels, len(ids))  # eq. (12)
-        # sensing.onboard: each robot's own reading replaces its cell's disc mean.
-        if self._onboard is None:
-            readings = cells.disc_means(phi, partition.discs)
-        else:
-            readings = self._onboard.read(readings_in, robots).tolist()
         # Python floats (bit-exact): indexing numpy arrays robot by robot cost more than the
         # statistics, between processes, and m numpy scalars cost more than m floats.
-        masses = mass.tolist()
         scale = self._scale
-        means = [reading * scale for reading in readings]
-        refreshed = self.scenario.is_coverage_step(step)
+        # sensing.onboard: each robot's own reading replaces its cell's disc mean.
+        if self._onboard is None:
+            means = cells.disc_means(phi, partition.discs, scale)
+        else:
+            readings = self._onboard.read(readings_in, robots).tolist()
+            means = [reading * scale for reading in readings]
+        refreshed = self._refreshing and step >= self._first_refresh and step % self._cvt_steps == 0
         if refreshed:  # eq. (13), on coverage steps only
             fresh = cells.centroids(weights, layout.x, layout.y, labels, robots, mass=mass)
-            self._centroids = {
-                robot_id: (x, y) for robot_id, (x, y) in zip(ids, fresh.tolist(), strict=True)
-            }
+            self._centroids = dict(zip(ids, map(tuple, fresh.tolist()), strict=True))
             self._held_ids = ids
         elif ids != self._held_ids:  # forget lost robots; the others hold their centroid
             self._centroids = {
@@ -178,21 +177,26 @@ class CoordinatorStep:
             }
             self._held_ids = ids
         held = self._centroids
-        centroids = [
-            held.get(robot_id, (x, y))
-            for robot_id, (x, y) in zip(ids, robots.tolist(), strict=True)
-        ]
+        if len(held) == len(ids):  # every robot holds one (``held`` is in ``ids`` order)
+            centroids: Iterable[Point] = held.values()
+        else:  # until its first refresh a robot's centroid is its own position
+            centroids = [
+                held.get(robot_id, (x, y))
+                for robot_id, (x, y) in zip(ids, robots.tolist(), strict=True)
+            ]
         reports = tuple(
-            map(CellReport, ids, centroids, masses, means, repeat(partition.polygons), count())
+            map(
+                CellReport,
+                ids,
+                centroids,
+                mass.tolist(),
+                means,
+                repeat(partition.polygons),
+                count(),
+            )
         )
         self._step = step + 1
-        return CoverageSnapshot(
-            step=step,
-            t=step * self.scenario.field.dt,
-            refreshed=refreshed,
-            unit=self.scenario.control.unit,
-            cells=reports,
-        )
+        return CoverageSnapshot(step, step * self._dt, refreshed, self._unit, reports)
 
     def update(
         self, step: int, sensors: npt.ArrayLike, positions: Mapping[int, npt.ArrayLike]

@@ -7,7 +7,8 @@ message into a snapshot and back without changing a bit.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from functools import cached_property
 from typing import NamedTuple
 
 import numpy as np
@@ -161,11 +162,12 @@ class CoverageSnapshot:
     refreshed: bool
     unit: str
     cells: tuple[CellReport, ...]
-    _by_id: dict[int, CellReport] = field(init=False, repr=False)
 
-    def __post_init__(self) -> None:
-        # every actuator looks its cell up: a dict, not a scan of m cells (m lookups a step)
-        object.__setattr__(self, "_by_id", {report.robot_id: report for report in self.cells})
+    @cached_property
+    def _by_id(self) -> dict[int, CellReport]:
+        # every actuator node looks its cell up: a dict, not a scan of m cells (m lookups a
+        # step), made on the first lookup (the headless driver reads ``cells`` in order)
+        return {report.robot_id: report for report in self.cells}
 
     def cell(self, robot_id: int) -> CellReport:
         """Return the report of ``robot_id``.
