@@ -15,7 +15,7 @@ diagram of the original platform). Conventions the paper leaves open:
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import NamedTuple, cast
+from typing import NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -39,12 +39,13 @@ class _Grid(NamedTuple):
     Attributes:
         lines: ``(2, L, 1)`` the grid's abscissae (row 0) and ordinates (row 1), each padded
             to the longer of the two with zeros (``L`` lines, the padding never read).
-        lines_of: ``(2, n)`` each point's column and row as indices into ``lines``' first two
-            axes flattened (column ``c``: ``c``; row ``r``: ``L + r``).
+        column: ``(n,)`` each point's abscissa as an index into ``lines[0]``.
+        row: ``(n,)`` each point's ordinate as an index into ``lines[1]``.
     """
 
     lines: FloatArray
-    lines_of: IntArray
+    column: IntArray
+    row: IntArray
 
 
 def _grid(x: FloatArray, y: FloatArray) -> _Grid | None:
@@ -56,10 +57,9 @@ def _grid(x: FloatArray, y: FloatArray) -> _Grid | None:
     row = np.repeat(np.arange(rows.size), columns.size)
     if not (np.array_equal(x, columns[column]) and np.array_equal(y, rows[row])):
         return None
-    length = max(columns.size, rows.size)
-    lines = np.zeros((2, length, 1))
+    lines = np.zeros((2, max(columns.size, rows.size), 1))
     lines[0, : columns.size, 0], lines[1, : rows.size, 0] = columns, rows
-    return _Grid(lines=lines, lines_of=np.stack((column, length + row)))
+    return _Grid(lines=lines, column=column, row=row)
 
 
 @dataclass(frozen=True, eq=False)
@@ -152,9 +152,9 @@ class SensorLayout:
 
         All robots at once, a sensor's distances contiguous (``argmin`` along a strided axis
         is several times slower). On a grid of sensors (the field's) the squares are taken
-        once per grid line and gathered per sensor (``take``, rows of ``m`` contiguous floats)
-        for the one addition: the same floats in a few calls, where a broadcast sum would
-        run an inner loop only ``m`` long for every sensor.
+        once per grid line and gathered per sensor (two ``take``s of rows of ``m``
+        contiguous floats, the second added in place): the same floats in a few calls, where
+        a broadcast sum would run an inner loop only ``m`` long for every sensor.
         """
         if self._grid is None:
             dx = self._x[:, np.newaxis] - robots[:, 0]
@@ -163,9 +163,9 @@ class SensorLayout:
         grid = self._grid
         offsets = grid.lines - robots.T[:, np.newaxis, :]  # (2, L, m): dx per column, dy per row
         offsets *= offsets
-        # (2, n, m): each sensor's dx^2 and dy^2
-        squares = offsets.reshape(-1, robots.shape[0]).take(grid.lines_of, axis=0)
-        return cast(FloatArray, np.add(squares[0], squares[1]))
+        squares: FloatArray = offsets[0].take(grid.column, axis=0)  # (n, m): each dx^2,
+        squares += offsets[1].take(grid.row, axis=0)  # plus its dy^2
+        return squares
 
     def partition(self, robots: npt.ArrayLike) -> IntArray:
         """Index of the nearest robot per sensor (eq. 11), ties to the lowest index."""
