@@ -107,8 +107,8 @@ def discs(labels: IntArray, inside: npt.NDArray[np.bool_], m: int) -> Discs:
     makes them once.
     """
     keys = cast(IntArray, np.where(inside, labels, m))
-    counts = np.bincount(keys, minlength=m + 1)[:m]
-    return Discs(keys=keys, divisors=np.maximum(counts, 1).tolist())
+    counts = np.bincount(keys, minlength=m + 1).tolist()
+    return Discs(keys=keys, divisors=[count or 1 for count in counts[:m]])
 
 
 def disc_means(values: FloatArray, sets: Discs, scale: float = 1.0) -> list[float]:
