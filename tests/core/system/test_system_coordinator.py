@@ -238,3 +238,33 @@ def test_sensors_or_positions_of_the_wrong_shape_are_refused():
         coordinator.update(0, _density(0), {i: (0.5, 0.5, 0.0) for i in range(4)})
     assert coordinator.step == 0  # nothing lost: the step is still to do
     assert coordinator.update(0, _density(0), _positions(0)).step == 0
+
+
+def test_a_robot_that_rejoins_is_pulled_nowhere_until_the_next_refresh():
+    # held centroids survive a loss for the others; the lost robot's is forgotten, so back
+    # in the snapshot it gets its own position until the next coverage step weighs its cell
+    coordinator = CoordinatorStep(Scenario())
+    for k in range(251):
+        snapshot = coordinator.update(k, _density(k), _positions(k))
+    assert snapshot.refreshed
+    held = {cell.robot_id: cell.centroid for cell in snapshot.cells}
+    without_1 = {i: p for i, p in _positions(251).items() if i != 1}
+    lost = coordinator.update(251, _density(251), without_1)
+    assert {cell.robot_id: cell.centroid for cell in lost.cells} == {i: held[i] for i in (0, 2, 3)}
+    for k in (252, 253):
+        back = coordinator.update(k, _density(k), _positions(k))
+        assert [cell.robot_id for cell in back.cells] == [0, 1, 2, 3]
+        assert back.cell(1).centroid == tuple(_positions(k)[1].tolist())
+        assert [back.cell(i).centroid for i in (0, 2, 3)] == [held[i] for i in (0, 2, 3)]
+    for k in range(254, 301):
+        snapshot = coordinator.update(k, _density(k), _positions(k))
+    robots = np.array([_positions(300)[i] for i in range(4)])
+    stats = cell_stats(POINTS, _density(300), AREA, robots, 0.25)
+    assert [cell.centroid for cell in snapshot.cells] == [tuple(c) for c in stats.centroid.tolist()]
+    assert snapshot.cell(1).centroid != tuple(_positions(300)[1].tolist())
+
+
+def test_cell_lookup_by_id_agrees_with_the_cells_in_order():
+    snapshot = CoordinatorStep(Scenario()).update(0, _density(0), _positions(0))
+    assert [snapshot.cell(i) for i in (3, 0, 2, 1)] == [snapshot.cells[i] for i in (3, 0, 2, 1)]
+    assert all(snapshot.cell(cell.robot_id) is cell for cell in snapshot.cells)
