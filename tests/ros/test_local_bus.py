@@ -137,5 +137,27 @@ def test_a_node_on_the_bus_publishes_on_dds_only_for_dds_subscribers(
         node.destroy_node()
 
 
+def test_a_subscriber_that_appears_gets_the_very_next_send(
+    rclpy_context: Any, spun: tuple[Any, LocalBus]
+) -> None:
+    executor, bus = spun
+    talker = LockstepNode("talker", bus=bus, context=rclpy_context)
+    executor.add_node(talker)
+    publisher = talker.create_publisher(SprayCommand, "spray", LOCKSTEP)
+    talker.send(publisher, object(), lambda: SprayCommand(robot_id=1))
+    assert talker.sent["/spray"] == 0  # nobody over DDS: not published
+    late = LockstepNode("late", context=rclpy_context)
+    heard: list[SprayCommand] = []
+    late.create_subscription(SprayCommand, "spray", heard.append, LOCKSTEP)
+    executor.add_node(late)
+    # no executor turn in between: the match event is not handled yet, the send sees it
+    talker.send(publisher, object(), lambda: SprayCommand(robot_id=2))
+    assert talker.sent["/spray"] == 1
+    assert spin_until(executor, lambda: len(heard) == 1, timeout=10.0)
+    assert heard[0].robot_id == 2
+    for node in (talker, late):
+        node.destroy_node()
+
+
 def _never_converted(message: Any) -> Any:
     raise AssertionError("a bus subscriber converted a DDS message")

@@ -70,9 +70,16 @@ class TransportNode(Node):
             self.bus.post(self.topic_of(publisher), snapshot)
 
     def publish_watched(self, publisher: Publisher[Any], build: Callable[[], Any]) -> None:
-        """Publish ``build()`` if some subscriber is matched (a cheap check); show it to the
-        bus's viewer if that wants it."""
-        subscribed = publisher.get_subscription_count() > 0
+        """Publish ``build()`` if some subscriber is matched; show it to the bus's viewer if
+        that wants it.
+
+        The count of matched subscribers is the middleware's own, read at every send, so a
+        subscriber matched before a send gets it. It is read from the publisher's handle:
+        ``Publisher.get_subscription_count`` guards the handle against a destruction from
+        another thread, which costs four times the read, twice a robot a step (the nodes
+        are spun by one thread, and a destroyed handle raises).
+        """
+        subscribed = publisher.handle.get_subscription_count() > 0
         viewer = None if self.bus is None else self.bus.viewer
         shown = viewer is not None and viewer.wants_message(self.topic_of(publisher))
         if not (subscribed or shown):
