@@ -58,6 +58,39 @@ def test_snapshots_arrive_in_posting_order_and_a_handler_never_nests(
     assert bus.subscribers("/nobody") == []
 
 
+def test_what_the_handlers_of_one_delivery_post_reaches_a_bundle_handler_in_one_call(
+    spun: tuple[Any, LocalBus],
+) -> None:
+    executor, bus = spun
+    bundles: list[list[str]] = []
+    singles: list[str] = []
+
+    def robot(name: str) -> Any:  # a robot's node: two posts per delivery of "/go"
+        def handle(step: int) -> None:
+            bus.post(f"/{name}/spray", f"{name} spray {step}")
+            bus.post(f"/{name}/state", f"{name} state {step + 1}")
+
+        return handle
+
+    for name in ("r0", "r1"):
+        bus.subscribe("/go", name, robot(name))
+        bus.subscribe_bundle(f"/{name}/spray", "field", bundles.append)
+    bus.subscribe("/r1/spray", "monitor", singles.append)
+    bus.post("/go", 0)
+    bus.post("/go", 1)  # posted together outside a delivery: delivered together
+    assert spin_until(executor, lambda: len(bundles) == 1, timeout=5.0)
+    bus.post("/go", 2)
+    assert spin_until(executor, lambda: len(bundles) == 2, timeout=5.0)
+    spin_until(executor, lambda: False, timeout=0.3)
+    # the sprays of one delivery in one call, in posting order (the states: no subscriber)
+    assert bundles == [
+        ["r0 spray 0", "r1 spray 0", "r0 spray 1", "r1 spray 1"],
+        ["r0 spray 2", "r1 spray 2"],
+    ]
+    assert singles == ["r1 spray 0", "r1 spray 1", "r1 spray 2"]  # a plain subscriber
+    assert sorted(bus.subscribers("/r0/spray")) == ["field"]
+
+
 def test_a_chain_of_posts_lets_timers_run_between_batches(spun: tuple[Any, LocalBus]) -> None:
     executor, bus = spun
     delivered: list[int] = []

@@ -10,6 +10,7 @@ The numerics are fodiff_core's CoordinatorStep; this node only translates.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from enum import Enum, auto
 from functools import partial
 from typing import Any
@@ -107,11 +108,11 @@ class CoordinatorNode(LockstepNode):
             settings.dt,
         )
         for robot_id in sorted(self.live):
-            self.listen(
+            self.listen_bundled(
                 ActuatorState,
                 actuator_state_topic(robot_id),
                 LOCKSTEP,
-                self._on_actuator,
+                self._on_actuators,
                 actuator_snapshot,
                 robot_id,
                 writer=actuator_node(robot_id),
@@ -131,7 +132,13 @@ class CoordinatorNode(LockstepNode):
         self.progressed()
         self._compute_ready()
 
-    def _on_actuator(self, snapshot: ActuatorSnapshot) -> None:
+    def _on_actuators(self, snapshots: Sequence[ActuatorSnapshot]) -> None:
+        """Take the robots' states (on the bus, those of one step at once)."""
+        for snapshot in snapshots:
+            self._take_actuator(snapshot)
+        self._compute_ready()
+
+    def _take_actuator(self, snapshot: ActuatorSnapshot) -> None:
         if snapshot.robot_id not in self.live:
             self._on_announcement(snapshot)
             return
@@ -140,7 +147,6 @@ class CoordinatorNode(LockstepNode):
                 self.announced[snapshot.robot_id] = snapshot
             return
         self.positions.setdefault(snapshot.step, {}).setdefault(snapshot.robot_id, snapshot)
-        self._compute_ready()
 
     def _on_announcement(self, snapshot: ActuatorSnapshot) -> None:
         """A lost robot restarted (ActuatorState(0)): it rejoins at the next coverage step."""

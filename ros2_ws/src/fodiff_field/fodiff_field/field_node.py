@@ -11,6 +11,7 @@ FieldStep; this node only translates.
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from enum import Enum, auto
 from functools import partial
 from typing import Any
@@ -114,11 +115,11 @@ class FieldNode(LockstepNode):
         self.state_publisher = self.create_publisher(FieldState, FIELD_STATE_TOPIC, LOCKSTEP)
         self.image_publisher = self.create_publisher(Image, FIELD_IMAGE_TOPIC, LATEST)
         for robot_id in sorted(self.live):
-            self.listen(
+            self.listen_bundled(
                 SprayCommand,
                 spray_topic(robot_id),
                 LOCKSTEP,
-                self._on_spray,
+                self._on_sprays,
                 spray_command_data,
                 robot_id,
                 writer=actuator_node(robot_id),
@@ -188,7 +189,13 @@ class FieldNode(LockstepNode):
         self.core.settle()  # while the coordinator works on this state: off the critical path
         self._advance_if_complete()
 
-    def _on_spray(self, command: SprayCommandData) -> None:
+    def _on_sprays(self, commands: Sequence[SprayCommandData]) -> None:
+        """Take the robots' commands (on the bus, those of one step at once)."""
+        for command in commands:
+            self._take_spray(command)
+        self._advance_if_complete()
+
+    def _take_spray(self, command: SprayCommandData) -> None:
         robot_id = command.robot_id
         if robot_id not in self.live or command.step < self.core.step:
             return  # a lost robot, or a repeat delivered late: not part of this step
@@ -199,7 +206,6 @@ class FieldNode(LockstepNode):
             )
             return
         self.sprays[robot_id] = command
-        self._advance_if_complete()
 
     def _advance_if_complete(self) -> None:
         sprays, live = self.sprays, self.live

@@ -10,8 +10,12 @@ differ from the DDS path: the conversions keep every float64 bit (tests prove bo
 
 Deliveries are queued and run as executor tasks, a batch at a time, so a handler that
 publishes never nests inside another and timers and signals still get their turn between
-batches. An exception in a handler stops the bus and is kept in :attr:`LocalBus.failure`
-for the spinning code to raise (rclpy's EventsExecutor crashes on a task that raises).
+batches. What the handlers of one delivery post is delivered next as one bundle: a handler
+subscribed with :meth:`LocalBus.subscribe_bundle` gets all its snapshots of a bundle in one
+call (the field takes the sprays of a step's robots at once, the coordinator their states),
+the others one by one. An exception in a handler stops the bus and is kept in
+:attr:`LocalBus.failure` for the spinning code to raise (rclpy's EventsExecutor crashes on a
+task that raises).
 
 A bus may have a :class:`Viewer` (the live Foxglove view): the nodes build the message of a
 topic for it when it asks for one, and hand it over as they would publish it.
@@ -27,10 +31,12 @@ from rclpy.context import Context
 from rclpy.node import Node
 
 Handler = Callable[[Any], None]
+BundleHandler = Callable[[list[Any]], None]
+Bundle = list[tuple[str, Any]]  # (topic, snapshot), in posting order
 
-# Deliveries run per executor turn before the others (timers, DDS, signals) get theirs:
-# about ten lockstep steps.
-BATCH = 200
+# Bundles delivered per executor turn before the others (timers, DDS, signals) get theirs:
+# about ten lockstep steps (three bundles a step: FieldState, CoverageState, the robots').
+BATCH = 30
 
 
 class Viewer(Protocol):
@@ -54,16 +60,27 @@ class LocalBus(Node):
 
     def __init__(self, context: Context | None = None) -> None:
         super().__init__("fodiff_local_bus", context=context)
-        self._handlers: dict[str, list[Handler]] = defaultdict(list)
+        self._handlers: dict[str, list[Handler]] = {}
+        self._bundle_handlers: dict[str, list[BundleHandler]] = {}
         self._subscribers: dict[str, list[str]] = defaultdict(list)
-        self._queue: deque[tuple[list[Handler], Any]] = deque()
+        self._queue: deque[Bundle] = deque()
+        self._forming: Bundle = []  # posted since the last bundle was queued
         self._scheduled = False
         self.failure: Exception | None = None
         self.viewer: Viewer | None = None
 
     def subscribe(self, topic: str, node_name: str, handler: Handler) -> None:
         """Call ``handler(snapshot)`` for every snapshot posted on ``topic`` (a resolved name)."""
-        self._handlers[topic].append(handler)
+        self._handlers.setdefault(topic, []).append(handler)
+        self._subscribers[topic].append(node_name)
+
+    def subscribe_bundle(self, topic: str, node_name: str, handler: BundleHandler) -> None:
+        """Call ``handler(snapshots)`` once per bundle with a snapshot on ``topic``.
+
+        ``snapshots`` are the bundle's snapshots, in posting order, of ``topic`` and of every
+        other topic ``handler`` (the same callable, by ``==``) is subscribed to this way.
+        """
+        self._bundle_handlers.setdefault(topic, []).append(handler)
         self._subscribers[topic].append(node_name)
 
     def subscribers(self, topic: str) -> list[str]:
@@ -71,11 +88,14 @@ class LocalBus(Node):
         return list(self._subscribers.get(topic, ()))
 
     def post(self, topic: str, snapshot: Any) -> None:
-        """Queue ``snapshot`` for every subscriber of ``topic``."""
-        handlers = self._handlers.get(topic)
-        if not handlers or self.failure is not None:
+        """Queue ``snapshot`` for every subscriber of ``topic``.
+
+        Posted by a handler, it goes out with what the other handlers of the same delivery
+        post, as one bundle.
+        """
+        if self.failure is not None or topic not in self._subscribers:
             return
-        self._queue.append((handlers, snapshot))
+        self._forming.append((topic, snapshot))
         self._schedule()
 
     def _schedule(self) -> None:
@@ -88,18 +108,35 @@ class LocalBus(Node):
         executor.create_task(self._deliver)
 
     def _deliver(self) -> None:
-        # _scheduled stays True meanwhile, so the handlers' posts only queue.
+        # _scheduled stays True meanwhile, so the handlers' posts only gather.
         try:
             for _ in range(BATCH):
+                self._queue_formed()
                 if not self._queue:
                     break
-                handlers, snapshot = self._queue.popleft()
-                for handler in handlers:
-                    handler(snapshot)
+                self._deliver_bundle(self._queue.popleft())
         except Exception as err:  # kept for the spinning code to raise
             self.failure = err
             self._queue.clear()
+            self._forming = []
             self.get_logger().error(f"a local subscriber failed: {err!r}")
         self._scheduled = False
+        self._queue_formed()
         if self._queue:
             self._schedule()
+
+    def _queue_formed(self) -> None:
+        if self._forming:
+            self._queue.append(self._forming)
+            self._forming = []
+
+    def _deliver_bundle(self, bundle: Bundle) -> None:
+        gathered: dict[BundleHandler, list[Any]] = {}
+        handlers, bundle_handlers = self._handlers, self._bundle_handlers
+        for topic, snapshot in bundle:
+            for handler in handlers.get(topic, ()):
+                handler(snapshot)
+            for bundled in bundle_handlers.get(topic, ()):
+                gathered.setdefault(bundled, []).append(snapshot)
+        for bundled, snapshots in gathered.items():
+            bundled(snapshots)

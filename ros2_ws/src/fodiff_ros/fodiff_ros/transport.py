@@ -10,7 +10,7 @@ use this; the lockstep lifecycle (watchdog, lost robots, finishing) is
 from __future__ import annotations
 
 from collections import Counter
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any, TypeVar
 
 from rclpy.clock import Clock
@@ -142,6 +142,29 @@ class TransportNode(Node):
 
         self._takes[topic] = take
         self.create_subscription(message_type, topic, on_message, qos, raw=True)
+
+    def listen_bundled(
+        self,
+        message_type: type,
+        topic: str,
+        qos: QoSProfile,
+        handler: Callable[[Sequence[T]], None],
+        convert: Callable[..., T],
+        *args: Any,
+        writer: str | None = None,
+    ) -> None:
+        """As :meth:`listen`, for a handler of several snapshots at once.
+
+        On the bus ``handler`` gets in one call the snapshots of a bundle on every topic it
+        listens to this way (``LocalBus.subscribe_bundle``); over DDS each message alone.
+        """
+        if self.bus is not None:
+            self.bus.subscribe_bundle(self.resolve_topic_name(topic), self.get_name(), handler)
+            return
+        self.listen(
+            message_type, topic, qos, lambda snapshot: handler((snapshot,)), convert, *args,
+            writer=writer,
+        )
 
     def release_writer(self, topic: str) -> None:
         """Unpin ``topic`` (its robot is lost); take what a restart of the robot sent so far."""
