@@ -143,12 +143,12 @@ def test_a_node_on_the_bus_publishes_on_dds_only_for_dds_subscribers(
     publisher = talker.create_publisher(SprayCommand, "spray", LOCKSTEP)
     built: list[SprayCommand] = []
 
-    def build() -> SprayCommand:
-        built.append(SprayCommand(robot_id=2, rate=-1.5))
+    def build(snapshot: object, rate: float) -> SprayCommand:
+        built.append(SprayCommand(robot_id=2, rate=rate))
         return built[-1]
 
     first, second = object(), object()
-    talker.send(publisher, first, build)  # only bus subscribers: no message is built
+    talker.send(publisher, first, build, -1.5)  # only bus subscribers: no message is built
     assert spin_until(executor, lambda: len(heard) == 1, timeout=10.0)
     assert heard == [first]  # the very object, not a decoded copy
     assert built == []
@@ -159,7 +159,7 @@ def test_a_node_on_the_bus_publishes_on_dds_only_for_dds_subscribers(
     plain.create_subscription(SprayCommand, "spray", outside.append, LOCKSTEP)
     executor.add_node(plain)
     assert spin_until(executor, lambda: publisher.get_subscription_count() == 1, timeout=10.0)
-    talker.send(publisher, second, build)
+    talker.send(publisher, second, build, -1.5)
     assert spin_until(executor, lambda: len(heard) == 2 and outside, timeout=10.0)
     assert heard == [first, second]
     assert len(built) == 1
@@ -177,19 +177,23 @@ def test_a_subscriber_that_appears_gets_the_very_next_send(
     talker = LockstepNode("talker", bus=bus, context=rclpy_context)
     executor.add_node(talker)
     publisher = talker.create_publisher(SprayCommand, "spray", LOCKSTEP)
-    talker.send(publisher, object(), lambda: SprayCommand(robot_id=1))
+    talker.send(publisher, 1, _spray_command)
     assert talker.sent["/spray"] == 0  # nobody over DDS: not published
     late = LockstepNode("late", context=rclpy_context)
     heard: list[SprayCommand] = []
     late.create_subscription(SprayCommand, "spray", heard.append, LOCKSTEP)
     executor.add_node(late)
     # no executor turn in between: the match event is not handled yet, the send sees it
-    talker.send(publisher, object(), lambda: SprayCommand(robot_id=2))
+    talker.send(publisher, 2, _spray_command)
     assert talker.sent["/spray"] == 1
     assert spin_until(executor, lambda: len(heard) == 1, timeout=10.0)
     assert heard[0].robot_id == 2
     for node in (talker, late):
         node.destroy_node()
+
+
+def _spray_command(robot_id: int) -> SprayCommand:
+    return SprayCommand(robot_id=robot_id)
 
 
 def _never_converted(message: Any) -> Any:

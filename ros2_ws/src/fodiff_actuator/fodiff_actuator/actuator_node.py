@@ -13,7 +13,6 @@ from __future__ import annotations
 import dataclasses
 import time
 from enum import Enum, auto
-from functools import partial
 from typing import Any
 
 from fodiff_core.errors import ParameterError
@@ -208,7 +207,7 @@ class ActuatorNode(LockstepNode):
             self.get_logger().info(f"rejoining the run at step {event.step}")
 
     def _send_state(self, snapshot: ActuatorSnapshot) -> None:
-        self.send(self.state_publisher, snapshot, partial(actuator_state_msg, snapshot, self.dt_ns))
+        self.send(self.state_publisher, snapshot, actuator_state_msg, self.dt_ns)
 
     def _on_coverage(self, coverage: CoverageSnapshot) -> None:
         self.latest_coverage = max(self.latest_coverage, coverage.step)
@@ -230,7 +229,7 @@ class ActuatorNode(LockstepNode):
             self._end(EXIT_FAILED, f"the coordinator declared robot {self.robot_id} lost")
             return
         command = self.core.control_from(coverage)
-        self.send(spray_publisher, command, partial(spray_command_msg, command, self.dt_ns))
+        self.send(spray_publisher, command, spray_command_msg, self.dt_ns)
         self.progressed()
         if step >= self.last_step:
             self._end(EXIT_OK, f"run complete at step {step}")

@@ -194,9 +194,7 @@ class CoordinatorNode(LockstepNode):
         step = partition.step
         snapshot = self.core.cover(partition, field.sensors)
         self.trails.add(step, live_positions)
-        self.send(
-            self.coverage_publisher, snapshot, partial(coverage_state_msg, snapshot, self.dt_ns)
-        )
+        self.send(self.coverage_publisher, snapshot, coverage_state_msg, self.dt_ns)
         if snapshot.refreshed or step % self.scenario.cvt_steps == 0:
             self.publish_watched(
                 self.marker_publisher,

@@ -181,7 +181,7 @@ class FieldNode(LockstepNode):
             self._admit(robot_id)
         snapshot = self.core.state()
         self.publish_watched(self.clock_publisher, partial(clock_msg, snapshot.step, self.dt_ns))
-        self.send(self.state_publisher, snapshot, partial(field_state_msg, snapshot, self.dt_ns))
+        self.send(self.state_publisher, snapshot, field_state_msg, self.dt_ns)
         if self.image_every and snapshot.step % self.image_every == 0:
             self.publish_watched(self.image_publisher, partial(field_image, snapshot, self.dt_ns))
         self.phase = Phase.WAITING
@@ -191,21 +191,19 @@ class FieldNode(LockstepNode):
 
     def _on_sprays(self, commands: Sequence[SprayCommandData]) -> None:
         """Take the robots' commands (on the bus, those of one step at once)."""
+        step, live, sprays = self.core.step, self.live, self.sprays
         for command in commands:
-            self._take_spray(command)
+            robot_id = command.robot_id
+            if robot_id not in live or command.step < step:
+                continue  # a lost robot, or a repeat delivered late: not part of this step
+            if command.step > step or robot_id in sprays:
+                self.reject(
+                    spray_topic(robot_id),
+                    MessageError(f"unexpected command for step {command.step}"),
+                )
+                continue
+            sprays[robot_id] = command
         self._advance_if_complete()
-
-    def _take_spray(self, command: SprayCommandData) -> None:
-        robot_id = command.robot_id
-        if robot_id not in self.live or command.step < self.core.step:
-            return  # a lost robot, or a repeat delivered late: not part of this step
-        if command.step > self.core.step or robot_id in self.sprays:
-            self.reject(
-                spray_topic(robot_id),
-                MessageError(f"unexpected command for step {command.step}"),
-            )
-            return
-        self.sprays[robot_id] = command
 
     def _advance_if_complete(self) -> None:
         sprays, live = self.sprays, self.live

@@ -96,7 +96,8 @@ class LocalBus(Node):
         if self.failure is not None or topic not in self._subscribers:
             return
         self._forming.append((topic, snapshot))
-        self._schedule()
+        if not self._scheduled:  # twice a robot a step: the call only when needed
+            self._schedule()
 
     def _schedule(self) -> None:
         if self._scheduled:

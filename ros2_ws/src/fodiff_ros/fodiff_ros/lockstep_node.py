@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from functools import partial
 from typing import Any
 
 from fodiff_core.scenario import ParamSpec
@@ -96,7 +95,7 @@ class LockstepNode(TransportNode):
 
     def report_event(self, event: RunEventData) -> None:
         """Publish ``event`` on /events (and post it on the bus)."""
-        self.send(self.events_publisher, event, partial(run_event_msg, event, self.dt_ns))
+        self.send(self.events_publisher, event, run_event_msg, self.dt_ns)
 
     def report_change(self, kind: EventKind, robot_id: int, step: int, detail: str) -> None:
         """Report robot ``robot_id`` lost or rejoined from ``step`` on."""

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections import Counter
 from collections.abc import Callable, Sequence
+from functools import partial
 from typing import Any, TypeVar
 
 from rclpy.clock import Clock
@@ -44,7 +45,7 @@ class TransportNode(Node):
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.pins = WriterPins(self)  # the writers of the robots' topics (over DDS)
         self._takes: dict[str, Callable[[bytes], None]] = {}  # topic -> its DDS message path
-        self._topic_names: dict[Publisher[Any], str] = {}
+        self._routes: dict[Publisher[Any], tuple[str, Any]] = {}  # see _route
 
     def destroy_node(self) -> None:
         """Destroy the node and the hidden node of its pinned topics."""
@@ -55,19 +56,24 @@ class TransportNode(Node):
         """A timer on wall time (unaffected by /clock)."""
         return self.create_timer(period, callback, clock=self._steady)
 
-    def send(self, publisher: Publisher[Any], snapshot: Any, build: Callable[[], Any]) -> None:
-        """Publish the message ``build()`` makes of ``snapshot``, and post the snapshot on the bus.
+    def send(
+        self, publisher: Publisher[Any], snapshot: Any, build: Callable[..., Any], *args: Any
+    ) -> None:
+        """Publish the message ``build(snapshot, *args)`` makes, and post ``snapshot`` on the bus.
 
         With a bus the nodes of this process take the snapshot, so the message is built and
         published only when a subscriber over DDS (a recorder, another process) is matched
         or the bus's viewer wants it: building it costs more than the numerics of some
-        nodes' steps.
+        nodes' steps. This runs twice a robot a step: it asks nothing of rclpy but the count.
         """
-        if self.bus is None:
-            self._publish(publisher, build())
-        else:
-            self.publish_watched(publisher, build)
-            self.bus.post(self.topic_of(publisher), snapshot)
+        bus = self.bus
+        if bus is None:
+            self._publish(publisher, build(snapshot, *args))
+            return
+        topic, handle = self._route(publisher)
+        if handle.get_subscription_count() > 0 or bus.viewer is not None:
+            self.publish_watched(publisher, partial(build, snapshot, *args))
+        bus.post(topic, snapshot)
 
     def publish_watched(self, publisher: Publisher[Any], build: Callable[[], Any]) -> None:
         """Publish ``build()`` if some subscriber is matched; show it to the bus's viewer if
@@ -76,19 +82,20 @@ class TransportNode(Node):
         The count of matched subscribers is the middleware's own, read at every send, so a
         subscriber matched before a send gets it. It is read from the publisher's handle:
         ``Publisher.get_subscription_count`` guards the handle against a destruction from
-        another thread, which costs four times the read, twice a robot a step (the nodes
-        are spun by one thread, and a destroyed handle raises).
+        another thread, which costs four times the read (the nodes are spun by one thread,
+        and a destroyed handle raises).
         """
-        subscribed = publisher.handle.get_subscription_count() > 0
+        topic, handle = self._route(publisher)
+        subscribed = handle.get_subscription_count() > 0
         viewer = None if self.bus is None else self.bus.viewer
-        shown = viewer is not None and viewer.wants_message(self.topic_of(publisher))
+        shown = viewer is not None and viewer.wants_message(topic)
         if not (subscribed or shown):
             return
         message = build()
         if subscribed:
             self._publish(publisher, message)
         if viewer is not None and shown:
-            viewer.show(self.topic_of(publisher), message)
+            viewer.show(topic, message)
 
     def _publish(self, publisher: Publisher[Any], message: Any) -> None:
         # rosbags' message objects (the lockstep messages) go out as CDR bytes
@@ -96,12 +103,16 @@ class TransportNode(Node):
         self.sent[self.topic_of(publisher)] += 1
 
     def topic_of(self, publisher: Publisher[Any]) -> str:
-        """The resolved topic of ``publisher``, asked once (rclpy's ``topic_name`` asks rcl
-        on every read, which costs more than the bus's delivery)."""
-        name = self._topic_names.get(publisher)
-        if name is None:
-            name = self._topic_names[publisher] = publisher.topic_name
-        return name
+        """The resolved topic of ``publisher``."""
+        return self._route(publisher)[0]
+
+    def _route(self, publisher: Publisher[Any]) -> tuple[str, Any]:
+        """The resolved topic of ``publisher`` and its rclpy handle, asked once (rclpy's
+        ``topic_name`` asks rcl on every read, which costs more than the bus's delivery)."""
+        route = self._routes.get(publisher)
+        if route is None:
+            route = self._routes[publisher] = (publisher.topic_name, publisher.handle)
+        return route
 
     def listen(
         self,
