@@ -214,7 +214,8 @@ class ActuatorNode(LockstepNode):
         spray_publisher = self.spray_publisher
         if self.phase is not Phase.STEPPING or spray_publisher is None:
             return  # not announced yet, or done
-        step = self.core.step
+        core = self.core
+        step = core.step
         if coverage.step != step:
             if step == 0 and not self.started:  # a run under way: wait for the rejoin step
                 self.phase = Phase.JOINING
@@ -222,19 +223,20 @@ class ActuatorNode(LockstepNode):
                 error = MessageError(f"step {coverage.step} while at {step}")
                 self.reject(COVERAGE_STATE_TOPIC, error)
             return
-        self.start_stepping()
+        if not self.started:
+            self.start_stepping()
         try:
             coverage.cell(self.robot_id)
         except KeyError:
             self._end(EXIT_FAILED, f"the coordinator declared robot {self.robot_id} lost")
             return
-        command = self.core.control_from(coverage)
+        command = core.control_from(coverage)
         self.send(spray_publisher, command, spray_command_msg, self.dt_ns)
         self.progressed()
         if step >= self.last_step:
             self._end(EXIT_OK, f"run complete at step {step}")
             return
-        self._send_state(self.core.advance())
+        self.send(self.state_publisher, core.advance(), actuator_state_msg, self.dt_ns)
 
     def _history_settled(self) -> bool:
         """Whether the coordinator is matched and the CoverageStates it keeps had time to come.

@@ -70,7 +70,7 @@ class TransportNode(Node):
         if bus is None:
             self._publish(publisher, build(snapshot, *args))
             return
-        topic, handle = self._route(publisher)
+        topic, handle = self._routes.get(publisher) or self._route(publisher)
         if handle.get_subscription_count() > 0 or bus.viewer is not None:
             self.publish_watched(publisher, partial(build, snapshot, *args))
         bus.post(topic, snapshot)

@@ -182,4 +182,4 @@ class BatchRow:
             )
         self._controlled = False
         self._step += 1
-        return self.state()
+        return self._shared.state(self._robot_id, self._step)
