@@ -8,15 +8,24 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from collections import Counter
 from functools import cache
+from pathlib import Path
 
 import numpy as np
 import pytest
+from fodiff_bringup.bag import read_run, records
 from fodiff_bringup.launch import run_in_process, run_processes
 from fodiff_core import driver
 from fodiff_core.driver import RunResult
 from fodiff_core.scenario import Scenario, preset, swarm
 from fodiff_core.system import BatchRow
+from fodiff_ros.graph import (
+    COVERAGE_STATE_TOPIC,
+    FIELD_STATE_TOPIC,
+    actuator_state_topic,
+    spray_topic,
+)
 from fodiff_ros.lockstep_node import LockstepNode
 from fodiff_testing.runs import SHORT_DURATION, assert_identical
 
@@ -60,6 +69,25 @@ def test_swarm_in_one_process_equals_headless_driver(count: int) -> None:
     assert not np.isnan(result.positions).any()
     assert np.all(np.any(result.positions[-1] != result.positions[0], axis=1))
     assert np.all(result.spray_rates[251:] < 0)
+
+
+def test_a_bag_of_sixteen_robots_in_one_process_holds_every_topics_messages(
+    tmp_path: Path,
+) -> None:
+    # On the bus the robots' messages reach the field and the coordinator as bundles; over
+    # DDS every node still publishes each of its messages for the recorder.
+    bag, graph = tmp_path / "swarm_bag", list[LockstepNode]()
+    scenario = swarm_scenario(16)
+    outcome = run_in_process(scenario, bag=bag, wall_timeout=300.0, on_built=graph.extend)
+    assert outcome.complete, outcome.failures
+    held = Counter(topic for topic, _, _ in records(bag))
+    sent: Counter[str] = sum((node.sent for node in graph), Counter())
+    lockstep = [FIELD_STATE_TOPIC, COVERAGE_STATE_TOPIC]
+    lockstep += [topic(i) for i in range(16) for topic in (actuator_state_topic, spray_topic)]
+    for topic in lockstep:  # steps 0 to n of every lockstep topic, each once
+        assert held[topic] == sent[topic] == scenario.n_steps + 1, topic
+    assert all(held[topic] == count for topic, count in sent.items())
+    assert_identical(read_run(bag, scenario), reference(16))
 
 
 @pytest.mark.slow
