@@ -60,8 +60,8 @@ class LocalBus(Node):
 
     def __init__(self, context: Context | None = None) -> None:
         super().__init__("fodiff_local_bus", context=context)
-        self._handlers: dict[str, list[Handler]] = {}
-        self._bundle_handlers: dict[str, list[BundleHandler]] = {}
+        # topic -> its handlers of one snapshot, and of a bundle's
+        self._routes: dict[str, tuple[list[Handler], list[BundleHandler]]] = {}
         self._subscribers: dict[str, list[str]] = defaultdict(list)
         self._queue: deque[Bundle] = deque()
         self._forming: Bundle = []  # posted since the last bundle was queued
@@ -71,7 +71,7 @@ class LocalBus(Node):
 
     def subscribe(self, topic: str, node_name: str, handler: Handler) -> None:
         """Call ``handler(snapshot)`` for every snapshot posted on ``topic`` (a resolved name)."""
-        self._handlers.setdefault(topic, []).append(handler)
+        self._routes.setdefault(topic, ([], []))[0].append(handler)
         self._subscribers[topic].append(node_name)
 
     def subscribe_bundle(self, topic: str, node_name: str, handler: BundleHandler) -> None:
@@ -80,7 +80,7 @@ class LocalBus(Node):
         ``snapshots`` are the bundle's snapshots, in posting order, of ``topic`` and of every
         other topic ``handler`` (the same callable, by ``==``) is subscribed to this way.
         """
-        self._bundle_handlers.setdefault(topic, []).append(handler)
+        self._routes.setdefault(topic, ([], []))[1].append(handler)
         self._subscribers[topic].append(node_name)
 
     def subscribers(self, topic: str) -> list[str]:
@@ -93,7 +93,7 @@ class LocalBus(Node):
         Posted by a handler, it goes out with what the other handlers of the same delivery
         post, as one bundle.
         """
-        if self.failure is not None or topic not in self._subscribers:
+        if self.failure is not None or topic not in self._routes:
             return
         self._forming.append((topic, snapshot))
         if not self._scheduled:  # twice a robot a step: the call only when needed
@@ -133,11 +133,12 @@ class LocalBus(Node):
 
     def _deliver_bundle(self, bundle: Bundle) -> None:
         gathered: dict[BundleHandler, list[Any]] = {}
-        handlers, bundle_handlers = self._handlers, self._bundle_handlers
-        for topic, snapshot in bundle:
-            for handler in handlers.get(topic, ()):
+        routes = self._routes
+        for topic, snapshot in bundle:  # every topic posted has a route
+            handlers, bundle_handlers = routes[topic]
+            for handler in handlers:
                 handler(snapshot)
-            for bundled in bundle_handlers.get(topic, ()):
+            for bundled in bundle_handlers:
                 gathered.setdefault(bundled, []).append(snapshot)
         for bundled, snapshots in gathered.items():
             bundled(snapshots)
