@@ -226,11 +226,10 @@ class ActuatorNode(LockstepNode):
         if not self.started:
             self.start_stepping()
         try:
-            coverage.cell(self.robot_id)
-        except KeyError:
+            command = core.control_from(coverage)
+        except KeyError:  # the core is left as it was (``ActuatorCore.control_from``)
             self._end(EXIT_FAILED, f"the coordinator declared robot {self.robot_id} lost")
             return
-        command = core.control_from(coverage)
         self.send(spray_publisher, command, spray_command_msg, self.dt_ns)
         self.progressed()
         if step >= self.last_step:

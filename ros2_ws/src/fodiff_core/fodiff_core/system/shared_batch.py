@@ -37,7 +37,11 @@ class ActuatorCore(Protocol):
         ...
 
     def control_from(self, coverage: CoverageSnapshot) -> SprayCommandData:
-        """SprayCommand(k) from the robot's cell in CoverageState(k)."""
+        """SprayCommand(k) from the robot's cell in CoverageState(k).
+
+        Raises:
+            KeyError: the robot has no cell in ``coverage``; its core is left as it was.
+        """
         ...
 
     def advance(self) -> ActuatorSnapshot:
@@ -165,8 +169,7 @@ class BatchRow:
             raise StepOrderError(
                 f"robot {self._robot_id}: control called twice at step {self._step}"
             )
-        coverage.cell(self._robot_id)  # KeyError if lost
-        command = self._shared.command(coverage, self._robot_id)
+        command = self._shared.command(coverage, self._robot_id)  # KeyError if lost
         self._controlled = True
         return command
 
