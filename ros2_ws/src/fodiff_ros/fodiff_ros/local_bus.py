@@ -139,6 +139,10 @@ class LocalBus(Node):
             for handler in handlers:
                 handler(snapshot)
             for bundled in bundle_handlers:
-                gathered.setdefault(bundled, []).append(snapshot)
+                taken = gathered.get(bundled)
+                if taken is None:
+                    gathered[bundled] = [snapshot]
+                else:  # no new list per snapshot, as setdefault's default would be
+                    taken.append(snapshot)
         for bundled, snapshots in gathered.items():
             bundled(snapshots)
