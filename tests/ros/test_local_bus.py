@@ -192,6 +192,82 @@ def test_a_subscriber_that_appears_gets_the_very_next_send(
         node.destroy_node()
 
 
+def _chain_of_sends(
+    rclpy_context: Any, spun: tuple[Any, LocalBus], total: int
+) -> tuple[LockstepNode, list[int]]:
+    """A talker on the bus that sends 1, 2, ..., ``total`` on /spray, one per delivery (each
+    delivery posts the next: one bundle each, ``BATCH`` of them a batch); not started."""
+    executor, bus = spun
+    talker = LockstepNode("talker", bus=bus, context=rclpy_context)
+    executor.add_node(talker)
+    publisher = talker.create_publisher(SprayCommand, "spray", LOCKSTEP)
+    delivered: list[int] = []
+
+    def relay(value: int) -> None:
+        delivered.append(value)
+        talker.send(publisher, value, _spray_command)
+        if value < total:
+            bus.post("/chain", value + 1)
+
+    bus.subscribe("/chain", "relay", relay)
+    return talker, delivered
+
+
+def _late_listener(rclpy_context: Any, executor: Any, heard: list[int]) -> LockstepNode:
+    late = LockstepNode("late", context=rclpy_context)
+    late.create_subscription(
+        SprayCommand, "spray", lambda message: heard.append(message.robot_id), LOCKSTEP
+    )
+    executor.add_node(late)
+    return late
+
+
+def test_a_subscriber_that_appears_between_two_batches_gets_every_later_send(
+    rclpy_context: Any, spun: tuple[Any, LocalBus]
+) -> None:
+    executor, bus = spun
+    total, heard = 4 * BATCH, list[int]()
+    talker, delivered = _chain_of_sends(rclpy_context, spun, total)
+    bus.post("/chain", 1)
+    assert spin_until(executor, lambda: len(delivered) > BATCH, timeout=30.0)
+    before = len(delivered)  # between two executor turns: no batch runs
+    assert 0 < before < total
+    late = _late_listener(rclpy_context, executor, heard)
+    assert spin_until(executor, lambda: len(heard) == total - before, timeout=30.0)
+    spin_until(executor, lambda: False, timeout=0.3)
+    assert heard == list(range(before + 1, total + 1))  # every send after it appeared
+    assert talker.sent["/spray"] == total - before
+    for node in (talker, late):
+        node.destroy_node()
+
+
+def test_a_subscriber_that_appears_while_a_batch_runs_gets_every_send_from_the_next_batch(
+    rclpy_context: Any, spun: tuple[Any, LocalBus]
+) -> None:
+    executor, bus = spun
+    total, heard, made = 4 * BATCH, list[int](), list[LockstepNode]()
+    talker, delivered = _chain_of_sends(rclpy_context, spun, total)
+    appears_at = BATCH + 5  # in the second batch: deliveries BATCH + 1 to 2 * BATCH
+
+    def watch(value: int) -> None:  # a handler of the bus makes a subscriber mid-batch
+        if value == appears_at:
+            made.append(_late_listener(rclpy_context, executor, heard))
+
+    bus.subscribe("/chain", "watcher", watch)
+    bus.post("/chain", 1)
+    next_batch = 2 * BATCH + 1
+    assert spin_until(executor, lambda: len(heard) >= total - next_batch + 1, timeout=30.0)
+    spin_until(executor, lambda: False, timeout=0.3)
+    assert delivered == list(range(1, total + 1))
+    # from the next batch on, every send, in order; all that was published arrived
+    assert heard[-(total - next_batch + 1) :] == list(range(next_batch, total + 1))
+    assert heard == sorted(heard)
+    assert heard[0] > appears_at
+    assert talker.sent["/spray"] == len(heard)
+    for node in (talker, *made):
+        node.destroy_node()
+
+
 def _spray_command(robot_id: int) -> SprayCommand:
     return SprayCommand(robot_id=robot_id)
 

@@ -66,6 +66,9 @@ class LocalBus(Node):
         self._queue: deque[Bundle] = deque()
         self._forming: Bundle = []  # posted since the last bundle was queued
         self._scheduled = False
+        self._batch = 0  # deliveries run in batches of BATCH bundles, numbered
+        self._delivering = False
+        self._subscribed: dict[Any, tuple[int, bool]] = {}  # see dds_subscribed
         self.failure: Exception | None = None
         self.viewer: Viewer | None = None
 
@@ -99,6 +102,24 @@ class LocalBus(Node):
         if not self._scheduled:  # twice a robot a step: the call only when needed
             self._schedule()
 
+    def dds_subscribed(self, handle: Any) -> bool:
+        """Whether a DDS subscriber is matched with the publisher of rclpy ``handle``.
+
+        Outside the bus's deliveries (a node's start, a timer) the middleware's count is read
+        at every call. While the bus delivers, it is read at the publisher's first call in
+        each batch and kept for the batch: two sends a robot a step asked it 128 times a
+        step at 64 robots, a tenth of the step. A subscriber that appears between two
+        batches (created by a timer, another task or thread, or matched from another
+        process meanwhile) gets every message sent after it; one that appears while a
+        batch runs, from the next batch (at most ``BATCH`` bundles, about ten steps, later).
+        """
+        if not self._delivering:
+            return bool(handle.get_subscription_count() > 0)
+        read = self._subscribed.get(handle)
+        if read is None or read[0] != self._batch:
+            read = self._subscribed[handle] = (self._batch, handle.get_subscription_count() > 0)
+        return read[1]
+
     def _schedule(self) -> None:
         if self._scheduled:
             return
@@ -110,6 +131,8 @@ class LocalBus(Node):
 
     def _deliver(self) -> None:
         # _scheduled stays True meanwhile, so the handlers' posts only gather.
+        self._batch += 1
+        self._delivering = True
         try:
             for _ in range(BATCH):
                 self._queue_formed()
@@ -121,6 +144,8 @@ class LocalBus(Node):
             self._queue.clear()
             self._forming = []
             self.get_logger().error(f"a local subscriber failed: {err!r}")
+        finally:
+            self._delivering = False
         self._scheduled = False
         self._queue_formed()
         if self._queue:

@@ -71,7 +71,7 @@ class TransportNode(Node):
             self._publish(publisher, build(snapshot, *args))
             return
         topic, handle = self._routes.get(publisher) or self._route(publisher)
-        if handle.get_subscription_count() > 0 or bus.viewer is not None:
+        if bus.viewer is not None or bus.dds_subscribed(handle):
             self.publish_watched(publisher, partial(build, snapshot, *args))
         bus.post(topic, snapshot)
 
@@ -79,15 +79,18 @@ class TransportNode(Node):
         """Publish ``build()`` if some subscriber is matched; show it to the bus's viewer if
         that wants it.
 
-        The count of matched subscribers is the middleware's own, read at every send, so a
-        subscriber matched before a send gets it. It is read from the publisher's handle:
-        ``Publisher.get_subscription_count`` guards the handle against a destruction from
-        another thread, which costs four times the read (the nodes are spun by one thread,
-        and a destroyed handle raises).
+        The count of matched subscribers is the middleware's own, read from the publisher's
+        handle: ``Publisher.get_subscription_count`` guards the handle against a destruction
+        from another thread, which costs four times the read (the nodes are spun by one
+        thread, and a destroyed handle raises). Without a bus it is read at every send; with
+        one, as ``LocalBus.dds_subscribed`` says.
         """
         topic, handle = self._route(publisher)
-        subscribed = handle.get_subscription_count() > 0
-        viewer = None if self.bus is None else self.bus.viewer
+        bus = self.bus
+        subscribed = (
+            handle.get_subscription_count() > 0 if bus is None else bus.dds_subscribed(handle)
+        )
+        viewer = None if bus is None else bus.viewer
         shown = viewer is not None and viewer.wants_message(topic)
         if not (subscribed or shown):
             return
