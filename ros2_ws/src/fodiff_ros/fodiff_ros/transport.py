@@ -64,7 +64,8 @@ class TransportNode(Node):
         With a bus the nodes of this process take the snapshot, so the message is built and
         published only when a subscriber over DDS (a recorder, another process) is matched
         or the bus's viewer wants it: building it costs more than the numerics of some
-        nodes' steps. This runs twice a robot a step: it asks nothing of rclpy but the count.
+        nodes' steps. This runs twice a robot a step, so it asks rclpy nothing but the count
+        of matched subscribers, and that at most once a batch (``LocalBus.dds_subscribed``).
         """
         bus = self.bus
         if bus is None:
