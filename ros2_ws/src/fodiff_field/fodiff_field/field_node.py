@@ -11,6 +11,7 @@ FieldStep; this node only translates.
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from enum import Enum, auto
 from functools import partial
 from typing import Any
@@ -114,11 +115,11 @@ class FieldNode(LockstepNode):
         self.state_publisher = self.create_publisher(FieldState, FIELD_STATE_TOPIC, LOCKSTEP)
         self.image_publisher = self.create_publisher(Image, FIELD_IMAGE_TOPIC, LATEST)
         for robot_id in sorted(self.live):
-            self.listen(
+            self.listen_bundled(
                 SprayCommand,
                 spray_topic(robot_id),
                 LOCKSTEP,
-                self._on_spray,
+                self._on_sprays,
                 spray_command_data,
                 robot_id,
                 writer=actuator_node(robot_id),
@@ -180,7 +181,7 @@ class FieldNode(LockstepNode):
             self._admit(robot_id)
         snapshot = self.core.state()
         self.publish_watched(self.clock_publisher, partial(clock_msg, snapshot.step, self.dt_ns))
-        self.send(self.state_publisher, snapshot, partial(field_state_msg, snapshot, self.dt_ns))
+        self.send(self.state_publisher, snapshot, field_state_msg, self.dt_ns)
         if self.image_every and snapshot.step % self.image_every == 0:
             self.publish_watched(self.image_publisher, partial(field_image, snapshot, self.dt_ns))
         self.phase = Phase.WAITING
@@ -188,17 +189,20 @@ class FieldNode(LockstepNode):
         self.core.settle()  # while the coordinator works on this state: off the critical path
         self._advance_if_complete()
 
-    def _on_spray(self, command: SprayCommandData) -> None:
-        robot_id = command.robot_id
-        if robot_id not in self.live or command.step < self.core.step:
-            return  # a lost robot, or a repeat delivered late: not part of this step
-        if command.step > self.core.step or robot_id in self.sprays:
-            self.reject(
-                spray_topic(robot_id),
-                MessageError(f"unexpected command for step {command.step}"),
-            )
-            return
-        self.sprays[robot_id] = command
+    def _on_sprays(self, commands: Sequence[SprayCommandData]) -> None:
+        """Take the robots' commands (on the bus, those of one step at once)."""
+        step, live, sprays = self.core.step, self.live, self.sprays
+        for command in commands:
+            robot_id = command.robot_id
+            if robot_id not in live or command.step < step:
+                continue  # a lost robot, or a repeat delivered late: not part of this step
+            if command.step > step or robot_id in sprays:
+                self.reject(
+                    spray_topic(robot_id),
+                    MessageError(f"unexpected command for step {command.step}"),
+                )
+                continue
+            sprays[robot_id] = command
         self._advance_if_complete()
 
     def _advance_if_complete(self) -> None:
