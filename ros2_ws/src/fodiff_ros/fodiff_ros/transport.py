@@ -42,7 +42,7 @@ class TransportNode(Node):
         self.rejected: Counter[str] = Counter()
         self.sent: Counter[str] = Counter()  # messages published, by topic
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
-        self.pins = WriterPins(self)  # the writers of the robots' topics (over DDS)
+        self.pins = WriterPins(self, self._judged)  # the writers of the robots' topics (DDS)
         self._takes: dict[str, Callable[[bytes], None]] = {}  # topic -> its DDS message path
         self._topic_names: dict[Publisher[Any], str] = {}
 
@@ -127,14 +127,17 @@ class TransportNode(Node):
                 handler(snapshot)
 
         def on_message(data: bytes) -> None:
-            refusal = None if writer is None else self.pins.refusal(topic, data)
-            if refusal is None:
-                take(data)
-            elif refusal != HELD:
-                self.reject(topic, MessageError(f"refused: {refusal}"))
+            self._judged(topic, data, None if writer is None else self.pins.refusal(topic, data))
 
         self._takes[topic] = take
         self.create_subscription(message_type, topic, on_message, qos, raw=True)
+
+    def _judged(self, topic: str, data: bytes, refusal: str | None) -> None:
+        """Take, refuse (counted) or leave held a message of ``topic`` (``WriterPins``)."""
+        if refusal is None:
+            self._takes[topic](data)
+        elif refusal != HELD:
+            self.reject(topic, MessageError(f"refused: {refusal}"))
 
     def release_writer(self, topic: str) -> None:
         """Unpin ``topic`` (its robot is lost); take what a restart of the robot sent so far."""
