@@ -7,7 +7,7 @@ import pytest
 from fodiff_core.driver import run
 from fodiff_core.errors import ParameterError
 from fodiff_core.scenario import PRESETS
-from fodiff_core.system import ActuatorStep, RejoinedActuator, rejoin_step
+from fodiff_core.system import ActuatorStep, RejoinedActuator, RejoinWatch, rejoin_step
 
 STATIC = PRESETS["static"]
 
@@ -73,3 +73,53 @@ def test_bad_rejoins_are_refused(options, message):
 def test_every_robot_may_be_lost_for_a_while_only_if_one_is_back_in_time():
     result = run(STATIC, duration=0.1, lost={0: 5, 1: 5, 2: 5, 3: 4}, rejoined={3: 5})
     assert not np.isnan(result.positions[5:, 3]).any()
+
+
+@pytest.mark.parametrize("granted_before_the_loss", [True, False])
+def test_a_restart_rejoins_at_its_granted_step_whichever_of_loss_and_grant_comes_first(
+    granted_before_the_loss,
+):
+    period, loss = STATIC.cvt_steps, 262
+    granted = rejoin_step(STATIC, loss)  # announced before the loss: held until it
+    watch = RejoinWatch()
+    watch.grant(granted - 2 * period)  # an earlier restart's rejoin, kept on /events
+    for k in range(loss):  # the kept CoverageStates, its old self's cells in them
+        watch.meet(k)
+    assert watch.under_way
+    assert watch.start() is None  # the kept grant is behind them
+    if granted_before_the_loss:
+        watch.grant(granted)
+        assert watch.start() == granted
+    watch.meet(loss)  # the CoverageState without its cell
+    if not granted_before_the_loss:
+        assert watch.start() is None
+        watch.grant(granted)
+    assert watch.start() == granted
+    watch.meet(granted)  # the rejoin step passed without this robot: too late for it
+    assert watch.start() is None
+
+
+def test_a_fresh_robot_has_met_no_coverage():
+    watch = RejoinWatch()
+    assert (watch.under_way, watch.start()) == (False, None)
+
+
+def test_a_restart_held_until_a_loss_just_before_a_boundary_is_back_at_the_boundary():
+    # the tightest schedule of the graph: the robot died after its state of step 348 (a cell
+    # there, no spray), the coordinator lost it at 349, the restart's announcement was held
+    # until then and rejoins at the next step, a coverage boundary
+    boundary = 7 * STATIC.cvt_steps
+    states_lost = boundary - 1
+    assert rejoin_step(STATIC, states_lost) == boundary
+    result = run(
+        STATIC,
+        duration=1.6,
+        lost={2: states_lost - 1},
+        lost_states={2: states_lost},
+        rejoined={2: boundary},
+    )
+    assert not np.isnan(result.centroids[states_lost - 1, 2]).any()
+    assert np.isnan(result.spray_rates[states_lost - 1 : boundary, 2]).all()
+    assert np.isnan(result.centroids[states_lost, 2]).all()
+    assert np.array_equal(result.positions[boundary, 2], STATIC.robots.positions()[2])
+    assert not np.isnan(result.spray_rates[boundary:, 2]).any()

@@ -23,6 +23,7 @@ from fodiff_core.system import (
     ActuatorSnapshot,
     CoverageSnapshot,
     RejoinedActuator,
+    RejoinWatch,
     SharedBatch,
 )
 from fodiff_msgs.msg import ActuatorState, CoverageState, SprayCommand
@@ -48,6 +49,7 @@ from fodiff_ros.lockstep_node import (
     EXIT_FAILED,
     EXIT_OK,
     STARTUP_TIMEOUT_SPEC,
+    STATE_WAIT,
     TIMEOUT_SPEC,
     LockstepNode,
 )
@@ -105,6 +107,7 @@ class Phase(Enum):
     AWAITING_RUN = auto()  # id checked; waiting for the coordinator and the states it kept
     JOINING = auto()  # announced to a run under way; waiting for the coordinator's rejoin step
     STEPPING = auto()  # announced; waiting for CoverageState(k)
+    UNCOVERED = auto()  # met CoverageState(k) without its cell; waiting for a rejoin step
     DONE = auto()
 
 
@@ -150,7 +153,7 @@ class ActuatorNode(LockstepNode):
             if shared is not None and shared.scenario == self.scenario
             else RejoinedActuator(self.scenario, self.robot_id, 0)
         )
-        self.latest_coverage = -1  # the last step of CoverageState heard (a run under way)
+        self.rejoin = RejoinWatch()  # the CoverageStates met, the rejoin steps granted
         self._coverage_matched_at: float | None = None  # when the coordinator was matched
         self.dt_ns = step_nanoseconds(self.scenario.field.dt)
         self.last_step = self.scenario.n_steps
@@ -189,29 +192,35 @@ class ActuatorNode(LockstepNode):
             SprayCommand, spray_topic(self.robot_id), LOCKSTEP
         )
         # A run under way (its CoverageStates are kept for late joiners): rejoin it.
-        self.phase = Phase.JOINING if self.latest_coverage >= 0 else Phase.STEPPING
+        self.phase = Phase.JOINING if self.rejoin.under_way else Phase.STEPPING
         self.progressed()
         self._send_state(self.core.state())
 
     def _on_event(self, event: RunEventData) -> None:
-        """The coordinator's rejoin step for this robot: start afresh there."""
+        """The coordinator's rejoin step for this robot: start afresh there (noted in any
+        phase: a restart may meet its old self's loss after its rejoin step came)."""
         if (
-            self.phase is Phase.JOINING
-            and event.kind is EventKind.REJOINED
+            event.kind is EventKind.REJOINED
             and event.node == COORDINATOR_NODE
             and event.robot_id == self.robot_id
-            and event.step > self.latest_coverage
         ):
-            self.core = RejoinedActuator(self.scenario, self.robot_id, event.step)
-            self.phase = Phase.STEPPING
-            self.progressed()
-            self.get_logger().info(f"rejoining the run at step {event.step}")
+            self.rejoin.grant(event.step)
+            self._rejoin_if_granted()
+
+    def _rejoin_if_granted(self) -> None:
+        start = self.rejoin.start()
+        if self.phase not in (Phase.JOINING, Phase.UNCOVERED) or start is None:
+            return
+        self.core = RejoinedActuator(self.scenario, self.robot_id, start)
+        self.phase = Phase.STEPPING
+        self.progressed()
+        self.get_logger().info(f"rejoining the run at step {start}")
 
     def _send_state(self, snapshot: ActuatorSnapshot) -> None:
         self.send(self.state_publisher, snapshot, partial(actuator_state_msg, snapshot, self.dt_ns))
 
     def _on_coverage(self, coverage: CoverageSnapshot) -> None:
-        self.latest_coverage = max(self.latest_coverage, coverage.step)
+        self.rejoin.meet(coverage.step)
         spray_publisher = self.spray_publisher
         if self.phase is not Phase.STEPPING or spray_publisher is None:
             return  # not announced yet, or done
@@ -219,6 +228,7 @@ class ActuatorNode(LockstepNode):
         if coverage.step != step:
             if step == 0 and not self.started:  # a run under way: wait for the rejoin step
                 self.phase = Phase.JOINING
+                self._rejoin_if_granted()
             elif coverage.step > step:
                 error = MessageError(f"step {coverage.step} while at {step}")
                 self.reject(COVERAGE_STATE_TOPIC, error)
@@ -227,7 +237,12 @@ class ActuatorNode(LockstepNode):
         try:
             coverage.cell(self.robot_id)
         except KeyError:
-            self._end(EXIT_FAILED, f"the coordinator declared robot {self.robot_id} lost")
+            # Declared lost: this robot is too slow, or a restart that took its old self's
+            # kept CoverageStates for a new run (they came after it announced) and now meets
+            # that self's loss. A restart has a rejoin step, or gets one within STATE_WAIT T.
+            self.phase = Phase.UNCOVERED
+            self.progressed()
+            self._rejoin_if_granted()
             return
         command = self.core.control_from(coverage)
         self.send(spray_publisher, command, partial(spray_command_msg, command, self.dt_ns))
@@ -271,6 +286,14 @@ class ActuatorNode(LockstepNode):
         if self.phase is Phase.AWAITING_RUN:
             if self._history_settled():
                 self._announce()
+            return
+        if self.phase is Phase.UNCOVERED:
+            if self.waited() > STATE_WAIT * self.timeout:
+                self._end(
+                    EXIT_FAILED,
+                    f"the coordinator declared robot {self.robot_id} lost at step "
+                    f"{self.core.step}, and gave it no rejoin step",
+                )
             return
         # Before step 0 the field itself may wait startup_timeout for the other nodes.
         limit = COVERAGE_WAIT * self.timeout + (0.0 if self.started else self.startup_timeout)

@@ -18,7 +18,7 @@ from fodiff_core.system.builders import (
 )
 from fodiff_core.system.coordinator_step import CoordinatorStep, Partition
 from fodiff_core.system.field_step import FieldStep
-from fodiff_core.system.rejoin import RejoinedActuator, rejoin_step
+from fodiff_core.system.rejoin import RejoinedActuator, RejoinWatch, rejoin_step
 from fodiff_core.system.shared_batch import ActuatorCore, BatchRow, SharedBatch
 from fodiff_core.system.snapshots import (
     ActuatorSnapshot,
@@ -44,6 +44,7 @@ __all__ = [
     "FieldSnapshot",
     "FieldStep",
     "Partition",
+    "RejoinWatch",
     "RejoinedActuator",
     "SharedBatch",
     "SprayCommandData",

@@ -3,7 +3,8 @@
 A robot restarted with its id after it was lost rejoins at the next coverage step R
 (``rejoin_step``), from its own start position and with its controllers' memory starting
 afresh: its own clock starts at 0 at ``t_R``. The headless driver and the actuator node use
-the same class, so both layouts give the same numbers through a rejoin.
+the same class, so both layouts give the same numbers through a rejoin. ``RejoinWatch`` is
+the restarted robot's side of the protocol: when to start that fresh robot.
 """
 
 from __future__ import annotations
@@ -19,9 +20,46 @@ from fodiff_core.system.snapshots import ActuatorSnapshot, CoverageSnapshot, Spr
 
 
 def rejoin_step(scenario: Scenario, step: int) -> int:
-    """The first coverage-period boundary after ``step``: where a robot announced then joins."""
+    """The first coverage-period boundary after ``step``: where a robot announced then joins.
+
+    The coordinator takes a restart's announcement at its current step, or, when the restart
+    announced itself before its old self was declared lost, at the loss step.
+    """
     period = scenario.cvt_steps
     return (step // period + 1) * period
+
+
+class RejoinWatch:
+    """What a restarted robot knows of its rejoin: the CoverageStates it has met and the
+    rejoin steps the coordinator granted it (its REJOINED events).
+
+    A restart may meet CoverageStates kept from before it started, its old self's cells
+    among them, and then one without its cell (its old self's loss), and get its rejoin step
+    before or after that one, depending on whether it announced itself before the loss or
+    after. It rejoins at the latest granted step still ahead of every CoverageState it has
+    met: a step granted to an earlier restart (a kept event) is behind them.
+    """
+
+    def __init__(self) -> None:
+        self.met = -1  # the latest CoverageState step met
+        self.granted = -1  # the latest rejoin step granted
+
+    def meet(self, step: int) -> None:
+        """Note CoverageState(``step``)."""
+        self.met = max(self.met, step)
+
+    def grant(self, step: int) -> None:
+        """Note the coordinator's rejoin step ``step`` for this robot."""
+        self.granted = max(self.granted, step)
+
+    @property
+    def under_way(self) -> bool:
+        """Whether a CoverageState was met: the run started before this robot announced."""
+        return self.met >= 0
+
+    def start(self) -> int | None:
+        """The step to rejoin at; None while no granted step is ahead."""
+        return self.granted if self.granted > self.met else None
 
 
 class RejoinedActuator:
