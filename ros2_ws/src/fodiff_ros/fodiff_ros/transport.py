@@ -127,7 +127,10 @@ class TransportNode(Node):
                 handler(snapshot)
 
         def on_message(data: bytes) -> None:
-            self._judged(topic, data, None if writer is None else self.pins.refusal(topic, data))
+            if writer is None:
+                take(data)
+            else:
+                self._judged(topic, data, self.pins.refusal(topic, data))
 
         self._takes[topic] = take
         self.create_subscription(message_type, topic, on_message, qos, raw=True)
