@@ -159,3 +159,17 @@ def test_a_restart_named_late_is_held_until_its_old_writer_is_released(
     assert decided == []  # a restart of the pinned robot: held, not refused, not counted
     assert pins.release(TOPIC) == [restart + b"state 0"]
     assert pins.pinned[TOPIC] == restart
+
+
+def test_a_restart_keeps_its_first_messages_its_announcement_first_when_it_sends_many(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # a restart that stepped its old self's kept CoverageStates may send a state a step
+    graph = _Graph()
+    pins, _ = _pins(graph, monkeypatch)
+    restart = b"\x03" * 16
+    graph.writers[ROBOT] = graph.writers[restart] = "actuator_8"
+    assert pins.refusal(TOPIC, ROBOT + b"state 0") is None
+    sent = [restart + f"state {k}".encode() for k in range(pinning.PENDING_DEPTH + 5)]
+    assert {pins.refusal(TOPIC, data) for data in sent} == {HELD}
+    assert pins.release(TOPIC) == sent[: pinning.PENDING_DEPTH]

@@ -71,7 +71,7 @@ class WriterPins:
         self._pending: dict[str, deque[tuple[bytes, bytes]]] = {}
         self._expected: dict[str, str] = {}  # topic -> node name of its rightful writer
         self.pinned: dict[str, bytes] = {}  # topic -> GID of the writer it is taken from
-        self._held: dict[str, deque[tuple[bytes, bytes]]] = {}  # a restart's messages
+        self._held: dict[str, list[tuple[bytes, bytes]]] = {}  # a restart's first messages
         self._unnamed: dict[str, deque[_Unnamed]] = {}  # messages of writers not named yet
         self._poll: Timer | None = None  # judges the unnamed writers' messages while any wait
 
@@ -147,7 +147,7 @@ class WriterPins:
         for the node to take in order.
         """
         self.pinned.pop(topic, None)
-        held = self._held.pop(topic, deque())
+        held = self._held.pop(topic, [])
         if held:
             self.pinned[topic] = held[-1][1]
         return [data for data, gid in held if gid == self.pinned.get(topic)]
@@ -185,7 +185,9 @@ class WriterPins:
         if pin is None or pin == gid:
             self.pinned[topic] = gid
             return None
-        self._held.setdefault(topic, deque(maxlen=PENDING_DEPTH)).append((data, gid))
+        held = self._held.setdefault(topic, [])
+        if len(held) < PENDING_DEPTH:  # its first message, its announcement, is the one read
+            held.append((data, gid))
         return HELD
 
     def _start_poll(self) -> None:
