@@ -150,7 +150,9 @@ def test_a_restart_announced_before_the_loss_is_held_until_it_and_rejoins(
     # The order forced: the restart starts with the run and announces itself while its old
     # self still steps (its duplicate check is off: it would rightly see the old one), and
     # the old one is killed only then. The coordinator holds the announcement until the
-    # loss, whatever the timeout.
+    # loss, whatever the timeout. (With 2 s, under load 20, the coordinator declared the loss
+    # 3 s late and the field, waiting 2 T, lost every robot: a margin of the waits, not of
+    # the rejoin.)
     watcher = rclpy.create_node("restart_watcher", context=rclpy_context)
     announced: list[int] = []
 
@@ -162,7 +164,7 @@ def test_a_restart_announced_before_the_loss_is_held_until_it_and_rejoins(
         return bool(announced) and snapshot.step >= KILL_STEP
 
     try:
-        outcome = run_with_restart(tmp_path, 2.0, ["-p", "duplicate_check:=0.0"], kill_now)
+        outcome = run_with_restart(tmp_path, TIMEOUT, ["-p", "duplicate_check:=0.0"], kill_now)
     finally:
         watcher.destroy_node()
     assert announced

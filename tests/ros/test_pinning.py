@@ -99,6 +99,8 @@ def test_an_impostor_that_publishes_before_its_name_is_known_is_refused_once_nam
         )
     ]
     assert pins.refusal(TOPIC, IMPOSTOR + b"rate -50") == decided[0][2]  # named: at once
+    del graph.writers[IMPOSTOR]  # its name was asked once: a writer's node never changes
+    assert pins.refusal(TOPIC, IMPOSTOR + b"rate -50") == decided[0][2]
 
 
 def test_an_unnamed_impostor_is_not_pinned_ahead_of_the_robot(

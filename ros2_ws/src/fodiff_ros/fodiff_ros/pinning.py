@@ -73,6 +73,7 @@ class WriterPins:
         self.pinned: dict[str, bytes] = {}  # topic -> GID of the writer it is taken from
         self._held: dict[str, list[tuple[bytes, bytes]]] = {}  # a restart's first messages
         self._unnamed: dict[str, deque[_Unnamed]] = {}  # messages of writers not named yet
+        self._names: dict[bytes, str] = {}  # writer GID -> its node's name, once the graph named it
         self._poll: Timer | None = None  # judges the unnamed writers' messages while any wait
 
     def watch(self, message_type: type, topic: str, qos: QoSProfile, writer_node: str) -> None:
@@ -200,8 +201,19 @@ class WriterPins:
             self._poll.reset()
 
     def _node_of(self, topic: str, gid: bytes) -> str | None:
+        """The name of the node of writer ``gid``; None while the graph does not name it.
+
+        Asked of the graph once per writer (a GID is one endpoint's for good): an impostor, or
+        a restart held until its loss, sends a message a step.
+        """
+        name = self._names.get(gid)
+        if name is not None:
+            return name
         for endpoint in self._node.get_publishers_info_by_topic(topic):
             if bytes(endpoint.endpoint_gid) == gid:
                 name = str(endpoint.node_name)
-                return None if name == UNKNOWN_NODE else name
+                if name == UNKNOWN_NODE:
+                    return None
+                self._names[gid] = name
+                return name
         return None
