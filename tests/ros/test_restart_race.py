@@ -57,7 +57,7 @@ def _restart(context: Any) -> tuple[ActuatorNode, list[SprayCommandData]]:
     )
     sprays: list[SprayCommandData] = []
 
-    def send(publisher: Any, snapshot: Any, build: Any) -> None:
+    def send(publisher: Any, snapshot: Any, build: Any, *args: Any) -> None:
         if isinstance(snapshot, SprayCommandData):
             sprays.append(snapshot)
 
