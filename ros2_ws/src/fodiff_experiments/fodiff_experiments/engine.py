@@ -20,6 +20,7 @@ from distributed import Client, LocalCluster, as_completed
 from distributed.utils import get_mp_context
 from tqdm import tqdm
 
+from fodiff_experiments.forked import can_fork, forked_cluster
 from fodiff_experiments.points import Point
 from fodiff_experiments.runner import run_point
 from fodiff_experiments.store import SweepStore
@@ -27,7 +28,7 @@ from fodiff_experiments.store import SweepStore
 CONNECT_TIMEOUT = 30.0
 """Seconds to wait for an existing scheduler to answer."""
 PRELOAD = ("distributed", "fodiff_experiments.runner", "fodiff_experiments.tuning")
-"""Modules the local workers' fork server imports once, before it forks any worker."""
+"""Modules the local workers' fork server (used when forking is unsafe) imports once."""
 LOCAL_CONFIG: dict[str, object] = {
     "distributed.worker.multiprocessing-method": "forkserver",
     # The statistical profiler walks the running task's stack every 10 ms in each worker:
@@ -39,7 +40,7 @@ LOCAL_CONFIG: dict[str, object] = {
     "distributed.worker.memory.monitor-interval": "1s",
     "distributed.admin.system-monitor.interval": "5s",
 }
-"""Dask settings of the local cluster: its workers, forked, spend their CPU on the points."""
+"""Dask settings of the local cluster: its workers spend their CPU on the points."""
 
 
 def default_workers() -> int:
@@ -52,32 +53,42 @@ def open_client(workers: int | None = None, scheduler: str | None = None) -> Ite
     """A Dask client: on the cluster at ``scheduler``, or on a LocalCluster of ``workers``.
 
     The LocalCluster (default :func:`default_workers` processes, one thread each, no
-    dashboard) lives as long as the context. Its workers are forked by a fork server that
-    has imported distributed and the experiments' modules once (:data:`PRELOAD`): with
-    Dask's default, spawn, each worker imported them anew, 3-5 s of a sweep on two cores;
-    forking this process itself is as fast but not safe once it runs threads. Dask's
-    background work that serves only a dashboard is off or slowed (:data:`LOCAL_CONFIG`).
+    dashboard) lives as long as the context. When this process runs a single thread (a
+    command such as ``sweep.py``), its workers are forked from it before the scheduler
+    starts (:mod:`fodiff_experiments.forked`): they have its modules and start in
+    milliseconds. Otherwise (a test, a notebook: threads running) Dask's nanny starts them
+    from a fork server that has imported distributed and the experiments' modules once
+    (:data:`PRELOAD`), about a second; forking a process that runs threads is not safe.
+    Either way Dask's background work that serves only a dashboard is off or slowed
+    (:data:`LOCAL_CONFIG`).
     """
     if scheduler is not None:
         with Client(scheduler, timeout=CONNECT_TIMEOUT) as client:
             yield client
         return
     count = default_workers() if workers is None else workers
-    with dask.config.set(LOCAL_CONFIG):
-        # distributed names its own preload on first use; ours replaces it before the server
-        # starts (later calls change nothing: the server runs once per process).
-        get_mp_context().set_forkserver_preload(list(PRELOAD))
-        with (
-            LocalCluster(
-                n_workers=count,
-                threads_per_worker=1,
-                processes=True,
-                dashboard_address=None,
-                silence_logs=logging.ERROR,
-            ) as cluster,
-            Client(cluster) as client,
-        ):
-            yield client
+    with dask.config.set(LOCAL_CONFIG), local_cluster(count) as cluster, Client(cluster) as client:
+        yield client
+
+
+@contextmanager
+def local_cluster(count: int) -> Iterator[LocalCluster]:
+    """The LocalCluster of :func:`open_client`: forked workers if safe, else the fork server."""
+    if can_fork():
+        with forked_cluster(count, silence_logs=logging.ERROR) as cluster:
+            yield cluster
+        return
+    # distributed names its own preload on first use; ours replaces it before the server
+    # starts (later calls change nothing: the server runs once per process).
+    get_mp_context().set_forkserver_preload(list(PRELOAD))
+    with LocalCluster(
+        n_workers=count,
+        threads_per_worker=1,
+        processes=True,
+        dashboard_address=None,
+        silence_logs=logging.ERROR,
+    ) as cluster:
+        yield cluster
 
 
 @dataclass

@@ -1,0 +1,136 @@
+"""Local Dask workers forked from this process while it still runs a single thread.
+
+A forked worker has every module this process imported (numpy, scipy, distributed, the
+core) and starts in milliseconds, where a fresh interpreter or a fork server imports them
+again: about a second of a sweep on two cores. A process forked while other threads run
+can inherit a lock that one of them held and wait on it forever, and Dask's nanny forks
+from a thread of its own beside the scheduler's event loop. So each worker's *keeper* is
+forked before the scheduler, or any thread, starts: it waits on a pipe for the scheduler's
+address and forks the worker from its own single thread, again whenever the worker dies
+(as the nanny restarts one), until the worker ends cleanly or this process goes away.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import multiprocessing
+import os
+import signal
+import threading
+import types
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from multiprocessing.connection import Connection
+
+from distributed import LocalCluster, Worker
+from distributed.utils import silence_logging_cmgr
+
+CONNECT_TIMEOUT = 30.0
+"""Seconds a worker tries to reach its scheduler before it gives up."""
+STOP_TIMEOUT = 5.0
+"""Seconds the keepers get to end after the scheduler closed, before they are terminated."""
+
+
+def can_fork() -> bool:
+    """Whether this process runs one thread (of Python or of any library), so a fork is safe.
+
+    Linux only (it counts ``/proc/self/task``); elsewhere False.
+    """
+    try:
+        threads = len(os.listdir("/proc/self/task"))
+    except OSError:
+        return False
+    return threads == 1 and threading.active_count() == 1
+
+
+@contextmanager
+def forked_cluster(count: int, *, silence_logs: int) -> Iterator[LocalCluster]:
+    """A LocalCluster of ``count`` single-threaded workers forked from this process.
+
+    Call it only when :func:`can_fork`. The keepers are forked first; the scheduler then
+    starts (no dashboard, logs below ``silence_logs`` dropped) and each keeper gets its
+    address. On exit the scheduler closes its workers and the keepers end; a keeper still
+    running after :data:`STOP_TIMEOUT` is terminated with its worker.
+    """
+    context = multiprocessing.get_context("fork")
+    keepers: list[multiprocessing.process.BaseProcess] = []
+    addresses: list[Connection] = []
+    try:
+        for _ in range(count):
+            receive, send = context.Pipe(duplex=False)
+            addresses.append(send)
+            keeper = context.Process(
+                target=_keep, args=(receive, tuple(addresses), os.getpid(), silence_logs),
+                name="fodiff-worker-keeper",
+            )
+            keeper.start()
+            receive.close()
+            keepers.append(keeper)
+        with LocalCluster(
+            n_workers=0, processes=True, dashboard_address=None, silence_logs=silence_logs
+        ) as cluster:
+            for send in addresses:
+                send.send(cluster.scheduler_address)
+                send.close()
+            yield cluster
+    finally:
+        for send in addresses:
+            send.close()
+        _end(keepers)
+
+
+def _end(keepers: Sequence[multiprocessing.process.BaseProcess]) -> None:
+    """Wait for the keepers to end; terminate (by PID) those that do not in time."""
+    for keeper in keepers:
+        keeper.join(STOP_TIMEOUT)
+        if keeper.exitcode is None:
+            keeper.terminate()
+            keeper.join()
+
+
+def _stop(signum: int, frame: types.FrameType | None) -> None:
+    """SIGTERM in a keeper: leave its loop, which terminates the worker."""
+    raise SystemExit(128 + signum)
+
+
+def _keep(
+    receive: Connection, senders: tuple[Connection, ...], parent: int, silence_logs: int
+) -> None:
+    """A keeper process: fork the worker once the address comes, again if it dies."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is for the sweep's process
+    signal.signal(signal.SIGTERM, _stop)
+    for send in senders:  # this keeper's and the earlier ones' write ends: EOF must reach
+        send.close()
+    try:
+        address = receive.recv()
+    except EOFError:  # the sweep ended before its scheduler started
+        return
+    receive.close()
+    context = multiprocessing.get_context("fork")
+    while os.getppid() == parent:
+        worker = context.Process(target=_serve, args=(address, silence_logs),
+                                 name="fodiff-worker")
+        worker.start()
+        try:
+            worker.join()
+        finally:
+            if worker.exitcode is None:
+                worker.terminate()
+                worker.join()
+        if worker.exitcode == 0:  # closed by its scheduler, or the scheduler went away
+            return
+
+
+def _serve(address: str, silence_logs: int) -> None:
+    """A worker process: one single-threaded Dask worker of the scheduler at ``address``."""
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+    async def serve() -> None:
+        # No memory limit: a point's document is small, so there is nothing to spill or pause
+        # for, and no monitor to run.
+        async with Worker(address, nthreads=1, memory_limit=0,
+                          death_timeout=CONNECT_TIMEOUT) as worker:
+            await worker.finished()
+
+    with silence_logging_cmgr(silence_logs):  # from its start to its end, the close included
+        asyncio.run(serve())
