@@ -15,6 +15,7 @@ mpl.use("Agg")
 
 import matplotlib.pyplot as plt
 from matplotlib.figure import Figure
+from matplotlib.layout_engine import PlaceHolderLayoutEngine
 
 from fodiff_experiments.runner import PointDocument
 
@@ -61,6 +62,10 @@ def save(figure: Figure, path: str | Path) -> Path:
     """Write ``figure`` as PNG at :data:`DPI` and close it."""
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
+    if isinstance(figure.get_layout_engine(), PlaceHolderLayoutEngine):
+        # What tight_layout() leaves: savefig would lay the figure out again in a dry draw,
+        # a fifth of the save, for the same pixels.
+        figure.set_layout_engine(None)
     figure.savefig(target, dpi=DPI)
     plt.close(figure)
     return target
