@@ -9,17 +9,23 @@ and times the same region on both sides: from the command line parsed into point
 (``sweep_cli.plan``) to the files written (a JSON file per point, results.csv, summary.csv,
 amount.png, by ``sweep_cli.write_outputs``); the process's imports are left out on both.
 
-- ``sweep``: what ``sweep.py`` does, with its progress bar: a LocalCluster started (its fork
-  server and workers included in the time), ``run_sweep``, the cluster stopped.
+- ``sweep``: what ``sweep.py`` does, with its progress bar: a LocalCluster started (its
+  workers forked from the process, which runs one thread then), ``run_sweep``, the cluster
+  stopped. Phases: ``start`` until the last worker registered (the first may already run a
+  point), ``points`` until the last point is stored.
+- ``sweep, fork server``: the same from a process that runs a thread, so Dask's nanny starts
+  the workers from its fork server (with the experiments' modules preloaded), as before.
 - ``loop``: ``runner.run_point`` then ``SweepStore.write`` for each point in turn, in one
-  process whose BLAS runs one thread, as each Dask worker's does (Dask's
-  ``distributed.nanny.pre-spawn-environ``): the same computation on one core.
+  process whose BLAS runs one thread, as the sweep's workers' does: the same computation on
+  one core.
 - ``loop, BLAS threads``: the same loop with the BLAS's default threads, as a user's plain
   loop would run (shown for reference; see benchmarks/README.md).
 
-The layouts run in the order loop, loop BLAS threads, sweep, then the reverse (one round),
-so a change of the host's load falls on all alike. Every run's point files and CSV files are
-checked equal to the first run's; the benchmark fails if they are not.
+CPU is the process's (all its threads) and its children's (the workers and their keepers,
+waited for when the cluster stops). The layouts run in the order loop, loop BLAS threads,
+sweep, sweep fork server, then the reverse (one round), so a change of the host's load
+falls on all alike. Every run's point files, CSV files and figure are checked equal to the
+first run's; the benchmark fails if they are not.
 """
 
 from __future__ import annotations
@@ -27,10 +33,12 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from pathlib import Path
 from typing import NamedTuple
@@ -42,8 +50,10 @@ from fodiff_experiments.store import SweepStore
 from fodiff_experiments.sweep_cli import parser, plan, write_outputs
 
 AXES = ("spray.gamma=0.3:1.0:0.1", "spray.hir=10,15")
-LAYOUTS = ("loop", "loop, BLAS threads", "sweep")
-DERIVED = ("results.csv", "summary.csv")
+LAYOUTS = ("loop", "loop, BLAS threads", "sweep", "sweep, fork server")
+SIDES = {"loop": "loop", "loop, BLAS threads": "loop", "sweep": "sweep",
+         "sweep, fork server": "forkserver"}
+DERIVED = ("results.csv", "summary.csv", "amount.png")
 
 
 class Run(NamedTuple):
@@ -66,7 +76,7 @@ def command_line(out: Path, duration: float) -> argparse.Namespace:
 
 def loop_side(out: Path, duration: float) -> Run:
     """The points one after another in this process, then the tables and the figure."""
-    cpu, start = time.process_time(), time.perf_counter()
+    cpu, start = cpu_seconds(), time.perf_counter()
     points = plan(command_line(out, duration))
     store = SweepStore(out)
     planned = time.perf_counter()
@@ -76,33 +86,46 @@ def loop_side(out: Path, duration: float) -> Run:
     write_outputs(points, store)
     end = time.perf_counter()
     phases = {"plan": planned - start, "points": ran - planned, "outputs": end - ran}
-    return Run(phases, time.process_time() - cpu)
+    return Run(phases, cpu_seconds() - cpu)
 
 
-def sweep_side(out: Path, duration: float, workers: int) -> Run:
+def sweep_side(out: Path, duration: float, workers: int, *, fork_server: bool = False) -> Run:
     """What sweep.py does: the points on a new LocalCluster, then the tables and the figure.
 
-    CPU: this process's (scheduler, client, writing) and the workers' while the points ran.
+    CPU: this process's (scheduler, client, writing) and its children's (the workers and
+    their keepers, all ended and waited for when the cluster closes). ``start`` ends when
+    the last worker registered with the scheduler (its event log), while the first ones may
+    already run points. With ``fork_server`` an idle thread runs first, so the cluster's
+    workers come from Dask's fork server (as in a process with threads); their CPU is then
+    read before they stop, and the fork server's own (its imports) is not counted.
     """
-    cpu, start = time.process_time(), time.perf_counter()
+    if fork_server:
+        threading.Thread(target=threading.Event().wait, daemon=True).start()
+    cpu, start = cpu_seconds(), time.perf_counter()
     points = plan(command_line(out, duration))
     store = SweepStore(out)
-    planned = time.perf_counter()
+    planned, planned_clock = time.perf_counter(), time.time()
     with open_client(workers) as client:
-        up = time.perf_counter()
-        before = client.run(time.process_time)
         outcome = run_sweep(points, store, client, stream=sys.stderr)
-        after = client.run(time.process_time)
         ran = time.perf_counter()
+        registered = [when for when, event in client.get_events("all")
+                      if event.get("action") == "add-worker"]
+        unreaped = sum(client.run(time.process_time).values()) if fork_server else 0.0
     stopped = time.perf_counter()
     if outcome.failures:
         raise RuntimeError(f"points failed: {outcome.failures}")
     write_outputs(points, store)
     end = time.perf_counter()
+    up = planned + max(registered) - planned_clock
     phases = {"plan": planned - start, "start": up - planned, "points": ran - up,
               "stop": stopped - ran, "outputs": end - stopped}
-    workers_cpu = sum(after[worker] - before[worker] for worker in after)
-    return Run(phases, time.process_time() - cpu + workers_cpu)
+    return Run(phases, cpu_seconds() - cpu + unreaped)
+
+
+def cpu_seconds() -> float:
+    """CPU seconds of this process (all its threads) and of its children waited for."""
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return time.process_time() + children.ru_utime + children.ru_stime
 
 
 def one_thread_environment() -> dict[str, str]:
@@ -117,9 +140,8 @@ def run_layout(layout: str, out: Path, duration: float, workers: int) -> Run:
                    if key not in one_thread_environment()}
     if layout != "loop, BLAS threads":
         environment.update(one_thread_environment())
-    side = "sweep" if layout == "sweep" else "loop"
     done = subprocess.run(
-        [sys.executable, __file__, "--side", side, "--out", str(out),
+        [sys.executable, __file__, "--side", SIDES[layout], "--out", str(out),
          "--duration", str(duration), "--workers", str(workers)],
         env=environment, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True,
         check=True, timeout=1800,
@@ -129,7 +151,7 @@ def run_layout(layout: str, out: Path, duration: float, workers: int) -> Run:
 
 
 def outputs(out: Path, duration: float) -> tuple[list[object], list[bytes]]:
-    """The point documents (in point order) and the CSV files a run wrote."""
+    """The point documents (in point order), the CSV files and the figure a run wrote."""
     store = SweepStore(out)
     documents: list[object] = [store.read(p) for p in plan(command_line(out, duration))]
     return documents, [(out / name).read_bytes() for name in DERIVED]
@@ -147,11 +169,12 @@ def report(runs: dict[str, list[Run]], workers: int) -> None:
         print(f"{layout + ':':<20} {wall:6.2f} s wall ({each}), {cpu:6.2f} s CPU, "
               f"{cpu / wall:.2f} CPUs busy")
         print(" " * 21 + "  ".join(f"{name} {seconds:.2f}" for name, seconds in phases.items()))
-    sweep = statistics.mean(run.wall for run in runs["sweep"])
-    for layout in LAYOUTS[:2]:
-        serial = statistics.mean(run.wall for run in runs[layout])
-        print(f"speed-up of the sweep on {workers} workers over the {layout}: "
-              f"{serial / sweep:.2f}x")
+    for sweep in LAYOUTS[2:]:
+        parallel = statistics.mean(run.wall for run in runs[sweep])
+        for loop in LAYOUTS[:2]:
+            serial = statistics.mean(run.wall for run in runs[loop])
+            print(f"speed-up of the {sweep} on {workers} workers over the {loop}: "
+                  f"{serial / parallel:.2f}x")
 
 
 def main() -> None:
@@ -160,12 +183,13 @@ def main() -> None:
     options.add_argument("--duration", type=float, default=6.0)
     options.add_argument("--workers", type=int, default=default_workers())
     options.add_argument("--rounds", type=int, default=1)
-    options.add_argument("--side", choices=("loop", "sweep"), help=argparse.SUPPRESS)
+    options.add_argument("--side", choices=sorted(set(SIDES.values())), help=argparse.SUPPRESS)
     options.add_argument("--out", type=Path, help=argparse.SUPPRESS)
     args = options.parse_args()
     if args.side is not None:
         run = (loop_side(args.out, args.duration) if args.side == "loop"
-               else sweep_side(args.out, args.duration, args.workers))
+               else sweep_side(args.out, args.duration, args.workers,
+                               fork_server=args.side == "forkserver"))
         print(json.dumps(run._asdict()))
         return
     order = [*LAYOUTS, *reversed(LAYOUTS)] * args.rounds
@@ -183,7 +207,7 @@ def main() -> None:
                 raise SystemExit(f"the {layout} run wrote other numbers than the first run")
     count = len(reference[0]) if reference else 0
     print(f"{count} points, {args.duration} s each, {args.workers} workers; every run's "
-          f"point files and CSV files checked equal; "
+          f"point files, CSV files and figure checked equal; "
           f"load average {load:.1f} before, {os.getloadavg()[0]:.1f} after")
     report(runs, args.workers)
 
