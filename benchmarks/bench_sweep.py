@@ -111,6 +111,7 @@ def sweep_side(out: Path, duration: float, workers: int, *, fork_server: bool = 
         registered = [when for when, event in client.get_events("all")
                       if event.get("action") == "add-worker"]
         unreaped = sum(client.run(time.process_time).values()) if fork_server else 0.0
+        asked = time.perf_counter() - ran  # the benchmark's own questions, not sweep.py's
     stopped = time.perf_counter()
     if outcome.failures:
         raise RuntimeError(f"points failed: {outcome.failures}")
@@ -118,7 +119,7 @@ def sweep_side(out: Path, duration: float, workers: int, *, fork_server: bool = 
     end = time.perf_counter()
     up = planned + max(registered) - planned_clock
     phases = {"plan": planned - start, "start": up - planned, "points": ran - up,
-              "stop": stopped - ran, "outputs": end - stopped}
+              "stop": stopped - ran - asked, "outputs": end - stopped}
     return Run(phases, cpu_seconds() - cpu + unreaped)
 
 
