@@ -43,8 +43,7 @@ import time
 from pathlib import Path
 from typing import NamedTuple
 
-import dask
-from fodiff_experiments.engine import default_workers, open_client, run_sweep
+from fodiff_experiments.engine import LOCAL_CONFIG, default_workers, open_client, run_sweep
 from fodiff_experiments.runner import run_point
 from fodiff_experiments.store import SweepStore
 from fodiff_experiments.sweep_cli import parser, plan, write_outputs
@@ -130,9 +129,10 @@ def cpu_seconds() -> float:
 
 
 def one_thread_environment() -> dict[str, str]:
-    """The environment Dask's nanny gives each worker before it starts (one BLAS thread)."""
-    return {key: str(value) for key, value in
-            dask.config.get("distributed.nanny.pre-spawn-environ").items()}
+    """One BLAS thread: what the local cluster's fork server gives a worker, env.sh a command."""
+    environ = LOCAL_CONFIG["distributed.nanny.pre-spawn-environ"]
+    assert isinstance(environ, dict)
+    return {key: str(value) for key, value in environ.items()}
 
 
 def run_layout(layout: str, out: Path, duration: float, workers: int) -> Run:

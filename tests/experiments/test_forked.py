@@ -99,11 +99,15 @@ def test_a_process_running_threads_gets_its_workers_from_the_fork_server() -> No
         assert not can_fork()
         with open_client(1) as client:
             nannies = [w["nanny"] for w in client.scheduler_info()["workers"].values()]
+            environs = list(client.run(lambda: dict(os.environ)).values())
     finally:
         release.set()
         thread.join(timeout=10)
     assert len(nannies) == 1
     assert nannies[0] is not None
+    # As a plain process: one BLAS thread, glibc's own mmap threshold.
+    assert environs[0]["OPENBLAS_NUM_THREADS"] == "1"
+    assert "MALLOC_TRIM_THRESHOLD_" not in environs[0]
 
 
 CRASHING_SWEEP = """

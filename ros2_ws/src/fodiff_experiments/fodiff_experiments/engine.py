@@ -39,6 +39,13 @@ LOCAL_CONFIG: dict[str, object] = {
     "distributed.admin.tick.interval": "1s",
     "distributed.worker.memory.monitor-interval": "1s",
     "distributed.admin.system-monitor.interval": "5s",
+    # A fork server's worker gets one BLAS thread, as scripts/env.sh gives the command and
+    # so a forked worker, and no MALLOC_TRIM_THRESHOLD_ (Dask's 65536 makes glibc map and
+    # unmap every array above 128 KB, the field's 392 KB SOE state among them: 7 times the
+    # page faults of a plain process, about 3% of a point's CPU).
+    "distributed.nanny.pre-spawn-environ": {
+        "OMP_NUM_THREADS": 1, "MKL_NUM_THREADS": 1, "OPENBLAS_NUM_THREADS": 1,
+    },
 }
 """Dask settings of the local cluster: its workers spend their CPU on the points."""
 
