@@ -169,4 +169,6 @@ def test_a_restart_announced_before_the_loss_is_held_until_it_and_rejoins(
         watcher.destroy_node()
     assert announced
     lost = robot_changes(outcome.events)[0].step
-    assert announced[0] < lost  # announced before its old self was lost
+    # seen announced at a step at which the old self still stepped (it is killed only
+    # after that): before its loss, which is declared at that step at the earliest
+    assert announced[0] <= lost
