@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from fodiff_core.errors import ParameterError
 from fodiff_core.fractional import CaputoL1, ExactHistory, IntegralSpec, SOEHistory, make_integral
+from fodiff_core.fractional.weights import L1Weights
 
 STEPS = 10_000
 DT = 0.01
@@ -100,3 +101,23 @@ def test_soe_states_of_a_dying_signal_hold_no_subnormal_values() -> None:
     rows = operator._convolution._rows
     assert not np.any((rows != 0.0) & (np.abs(rows) < tiny))
     assert np.any(rows != 0.0)  # the flush keeps what is still representable
+
+
+def test_the_tempered_l1_tail_fits_the_power_law_only_where_the_tempering_leaves_it_visible():
+    # eq. (10)'s weights carry e^{-lam m dt}: past ln(8 / tol) / lam the exponentials need
+    # not follow t^{-alpha}, so the tempered tail has fewer of them than the plain one
+    tolerance, dt, lam = 1e-9, 0.004, 1.0
+    weights = L1Weights(0.7, dt, lam)
+    tail = weights.tail(tolerance, 1e4)
+    assert tail.ratios.size < L1Weights(0.7, dt, 0.0).tail(tolerance, 1e4).ratios.size
+    assert tail.max_lag == L1Weights(0.7, dt, 0.0).tail(tolerance, 1e4).max_lag  # same t_max
+    count = 40_000  # 160 s, far past the horizon of 22.8 s
+    exact = weights.exact(count)[1:]  # lags 1 .. count - 1 (lag 0 is exact)
+    lags = np.arange(1, count)
+    approximate = np.einsum("l,ml->m", tail.coefficients, tail.ratios ** (lags[:, None] - 1))
+    error = np.abs(approximate - exact)
+    horizon = int(np.log(8.0 / tolerance) / lam / dt)
+    assert np.max(error[: horizon - 1] / exact[: horizon - 1]) <= tolerance
+    untempered_at_horizon = exact[horizon - 1] * np.exp(lam * horizon * dt)
+    assert np.max(error[horizon - 1 :]) <= tolerance / 8.0 * untempered_at_horizon
+    assert np.sum(error) <= tolerance * np.sum(exact)

@@ -19,7 +19,9 @@ class SOEHistory:
     """Sum-of-exponentials history: O(1) work and memory per step.
 
     The operator's kernel is replaced, for lags of at least one step, by a sum of
-    exponentials whose relative error on ``[dt, t_max]`` is at most ``tolerance``; each
+    exponentials whose relative error on ``[dt, t_max]`` is at most ``tolerance`` (for a
+    tempered kernel, ``e^{-λt} t^{-α}``, up to where ``e^{-λt}`` falls below
+    ``tolerance / 8``, and past it below that fraction of the untempered kernel there); each
     exponential is updated recursively. Runs longer than ``t_max`` are refused.
 
     Attributes:

@@ -8,6 +8,7 @@ for the fast history, a sum of exponentials ``W_m ≈ Σ_l c_l z_l^{m - local}``
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -104,8 +105,16 @@ class L1Weights:
         The fast L1 of Jiang, Zhang, Zhang & Zhang (2017): the last interval exact, the
         kernel ``τ^{-α}`` on the older ones by exponentials; tempering multiplies each
         exponential by ``e^{-λ dt}`` per step.
+
+        The exponentials fit ``τ^{-α}`` (relative error ``tolerance``) up to
+        ``min(t_max, ln(8 / tolerance) / λ)`` only: beyond it the tempering factor
+        ``e^{-λτ}`` is below ``tolerance / 8``, and a sum of decaying exponentials stays
+        below its value there, so every later weight is off by less than ``tolerance / 8``
+        of the untempered weight ``τ^{-α}`` at that time, whatever the fit does past it.
         """
-        soe = power_law_soe(self.alpha, self.dt, t_max, tolerance)
+        horizon = math.log(8.0 / tolerance) / self.lam if self.lam > 0.0 else math.inf
+        fitted = max(min(t_max, horizon), 2.0 * self.dt)
+        soe = power_law_soe(self.alpha, self.dt, fitted, tolerance)
         x = soe.rates * self.dt
         ratios = np.exp(-x - self.lam * self.dt)
         coefficients = soe.weights * _phi1(x) * ratios / gamma(1.0 - self.alpha)
