@@ -110,7 +110,7 @@ class L1Weights:
         ``min(t_max, ln(8 / tolerance) / λ)`` only: beyond it the tempering factor
         ``e^{-λτ}`` is below ``tolerance / 8``, and a sum of decaying exponentials stays
         below its value there, so every later weight is off by less than ``tolerance / 8``
-        of the untempered weight ``τ^{-α}`` at that time, whatever the fit does past it.
+        of the untempered weight ``τ^{-α}`` at the horizon, whatever the fit does past it.
         """
         horizon = math.log(8.0 / tolerance) / self.lam if self.lam > 0.0 else math.inf
         fitted = max(min(t_max, horizon), 2.0 * self.dt)
