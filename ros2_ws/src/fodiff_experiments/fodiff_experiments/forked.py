@@ -13,6 +13,7 @@ address and forks the worker from its own single thread, again whenever the work
 from __future__ import annotations
 
 import asyncio
+import importlib
 import multiprocessing
 import os
 import signal
@@ -22,8 +23,10 @@ from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from multiprocessing.connection import Connection
 
+import dask
 from distributed import LocalCluster, Worker
 from distributed.utils import silence_logging_cmgr
+from distributed.versions import get_versions
 
 CONNECT_TIMEOUT = 30.0
 """Seconds a worker tries to reach its scheduler before it gives up."""
@@ -52,6 +55,7 @@ def forked_cluster(count: int, *, silence_logs: int) -> Iterator[LocalCluster]:
     address. On exit the scheduler closes its workers and the keepers end; a keeper still
     running after :data:`STOP_TIMEOUT` is terminated with its worker.
     """
+    _prepare_workers()
     context = multiprocessing.get_context("fork")
     keepers: list[multiprocessing.process.BaseProcess] = []
     addresses: list[Connection] = []
@@ -77,6 +81,20 @@ def forked_cluster(count: int, *, silence_logs: int) -> Iterator[LocalCluster]:
         for send in addresses:
             send.close()
         _end(keepers)
+
+
+def _prepare_workers() -> None:
+    """Do here once, before the forks, what each worker would otherwise do as it starts.
+
+    A worker sends its package versions and platform when it registers (the first answer
+    reads every package's metadata and runs ``uname -p``), and imports tornado's asyncio
+    bridge and the modules of its HTTP routes: about 20 ms of each worker's start, which
+    every fork inherits done.
+    """
+    get_versions()
+    importlib.import_module("tornado.platform.asyncio")
+    for module in dask.config.get("distributed.worker.http.routes"):
+        importlib.import_module(module)
 
 
 def _end(keepers: Sequence[multiprocessing.process.BaseProcess]) -> None:
