@@ -420,5 +420,6 @@ def write_results(reproduction: Reproduction, docs: Path, *, argv: Sequence[str]
         *_verdict(reproduction),
     ]
     path = docs / "results.md"
-    path.write_text("\n".join(text) + "\n", encoding="utf-8")
+    # Every section ends in a blank line; the file ends in a single newline.
+    path.write_text("\n".join(text).rstrip("\n") + "\n", encoding="utf-8")
     return path
