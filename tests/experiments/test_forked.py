@@ -29,6 +29,7 @@ GAMMAS = (0.5, 0.9)
 FORKED_SWEEP = """
 import json, os, sys
 from pathlib import Path
+import psutil
 from fodiff_core.scenario import preset, with_run_options
 from fodiff_experiments.engine import open_client, run_sweep
 from fodiff_experiments.forked import can_fork
@@ -43,11 +44,13 @@ with open_client(2) as client:
     nannies = [w["nanny"] for w in client.scheduler_info()["workers"].values()]
     workers = list(client.run(os.getpid).values())
     keepers = list(client.run(os.getppid).values())
+    listening = sorted({{c.laddr.ip for w in workers for c in psutil.Process(w).net_connections()
+                        if c.status == psutil.CONN_LISTEN}})
     keepers_parents = [int(Path(f"/proc/{{k}}/stat").read_text().rpartition(")")[2].split()[1])
                        for k in keepers]
 print(json.dumps({{"forks": forks, "ran": len(outcome.ran), "nannies": nannies,
                   "workers": workers, "keepers": keepers, "keepers_parents": keepers_parents,
-                  "me": os.getpid()}}))
+                  "me": os.getpid(), "listening": listening}}))
 """
 
 
@@ -82,6 +85,8 @@ def test_a_single_threaded_process_forks_its_workers_with_the_driver_numbers(
     assert seen["nannies"] == [None, None]  # no nanny: forked by the keepers
     assert seen["keepers_parents"] == [seen["me"], seen["me"]]
     assert len(set(seen["workers"])) == 2
+    # Both workers' sockets (Dask's comm, the HTTP routes) on the loopback only.
+    assert seen["listening"] == ["127.0.0.1"]
     assert not any(alive(pid) for pid in [*seen["workers"], *seen["keepers"]])
     documents = stored_documents(out)
     assert sorted(documents) == list(GAMMAS)

@@ -25,6 +25,7 @@ from multiprocessing.connection import Connection
 
 import dask
 from distributed import LocalCluster, Worker
+from distributed.comm import get_address_host
 from distributed.utils import silence_logging_cmgr
 from distributed.versions import get_versions
 
@@ -145,9 +146,11 @@ def _serve(address: str, silence_logs: int) -> None:
 
     async def serve() -> None:
         # No memory limit: a point's document is small, so there is nothing to spill or pause
-        # for, and no monitor to run.
-        async with Worker(address, nthreads=1, memory_limit=0,
-                          death_timeout=CONNECT_TIMEOUT) as worker:
+        # for, and no monitor to run. The worker listens on its scheduler's host (the
+        # loopback), as a LocalCluster's own do: a worker runs any function it is sent, and
+        # Worker's default host is every interface.
+        async with Worker(address, host=get_address_host(address), nthreads=1,
+                          memory_limit=0, death_timeout=CONNECT_TIMEOUT) as worker:
             await worker.finished()
 
     with silence_logging_cmgr(silence_logs):  # from its start to its end, the close included
