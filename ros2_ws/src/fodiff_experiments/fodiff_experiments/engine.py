@@ -134,7 +134,9 @@ def run_sweep(
         disable=stream is None,
         dynamic_ncols=True,
     ) as bar:
-        for future in as_completed(futures):
+        # Each result is fetched by the client's event loop as its task ends, not asked for
+        # from this thread afterwards.
+        for future, result in as_completed(futures, with_results=True, raise_errors=False):
             point = pending.pop(future.key)
             if future.status == "error":
                 error = future.exception()
@@ -142,7 +144,7 @@ def run_sweep(
                 outcome.failures.append((point, reason))
                 bar.write(f"sweep: point {point.label()} failed: {reason}", file=stream)
             else:
-                store.write(future.result())
+                store.write(result)
                 outcome.ran.append(point)
             future.release()
             bar.update()
