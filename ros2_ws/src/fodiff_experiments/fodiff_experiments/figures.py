@@ -20,6 +20,9 @@ from matplotlib.layout_engine import PlaceHolderLayoutEngine
 from fodiff_experiments.runner import PointDocument
 
 DPI = 90
+LEGEND_INSIDE = 10
+"""Most curves whose legend goes inside the axes (the paper's sweeps have up to ten); the
+legend of more would cover the curves and the inset, so it goes beside the axes."""
 _STYLES = ("-", "--", "-.", ":")
 
 
@@ -35,7 +38,8 @@ def amount_figure(
     ``zoom``: a time window shown again, enlarged, in an inset (where the curves of a
     controlled sweep part); None for none.
     """
-    figure, axes = plt.subplots(figsize=(6.0, 4.0))
+    beside = len(curves) > LEGEND_INSIDE
+    figure, axes = plt.subplots(figsize=(9.0 if beside else 6.0, 4.0))
     inset = None if zoom is None else axes.inset_axes((0.35, 0.45, 0.3, 0.45))
     for index, (label, document) in enumerate(curves):
         t = [sample["t"] for sample in document["samples"]]
@@ -53,7 +57,11 @@ def amount_figure(
     if title:
         axes.set_title(title)
     axes.grid(visible=True, alpha=0.3)
-    axes.legend(fontsize="small")
+    if beside:
+        axes.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.02, 1.0),
+                    borderaxespad=0.0)
+    else:
+        axes.legend(fontsize="small")
     figure.tight_layout()
     return figure
 
