@@ -46,11 +46,13 @@ with open_client(2) as client:
     keepers = list(client.run(os.getppid).values())
     listening = sorted({{c.laddr.ip for w in workers for c in psutil.Process(w).net_connections()
                         if c.status == psutil.CONN_LISTEN}})
+    scheduler = [list(c.laddr) for c in psutil.Process().net_connections()
+                 if c.status == psutil.CONN_LISTEN]
     keepers_parents = [int(Path(f"/proc/{{k}}/stat").read_text().rpartition(")")[2].split()[1])
                        for k in keepers]
 print(json.dumps({{"forks": forks, "ran": len(outcome.ran), "nannies": nannies,
                   "workers": workers, "keepers": keepers, "keepers_parents": keepers_parents,
-                  "me": os.getpid(), "listening": listening}}))
+                  "me": os.getpid(), "listening": listening, "scheduler": scheduler}}))
 """
 
 
@@ -85,8 +87,12 @@ def test_a_single_threaded_process_forks_its_workers_with_the_driver_numbers(
     assert seen["nannies"] == [None, None]  # no nanny: forked by the keepers
     assert seen["keepers_parents"] == [seen["me"], seen["me"]]
     assert len(set(seen["workers"])) == 2
-    # Both workers' sockets (Dask's comm, the HTTP routes) on the loopback only.
+    # Both workers' sockets (Dask's comm, the HTTP routes) on the loopback only; the
+    # scheduler's too, and its HTTP routes not on Dask's dashboard port.
     assert seen["listening"] == ["127.0.0.1"]
+    assert len(seen["scheduler"]) == 2
+    assert {host for host, _ in seen["scheduler"]} == {"127.0.0.1"}
+    assert 8787 not in {port for _, port in seen["scheduler"]}
     assert not any(alive(pid) for pid in [*seen["workers"], *seen["keepers"]])
     documents = stored_documents(out)
     assert sorted(documents) == list(GAMMAS)

@@ -19,6 +19,7 @@ from fodiff_core import driver
 from fodiff_core.scenario import preset, with_run_options
 from fodiff_experiments import runner, sweep_cli
 from fodiff_experiments.engine import run_sweep
+from fodiff_experiments.forked import SCHEDULER_OPTIONS
 from fodiff_experiments.metrics import summarise
 from fodiff_experiments.points import make_points
 from fodiff_experiments.store import SweepStore
@@ -87,11 +88,7 @@ def test_resumed_sweep_runs_only_the_missing_points(
     monkeypatch.setattr(runner.driver, "run", counted)  # the workers are threads of this process
     points = sweep_points()
     store = SweepStore(tmp_path / "sweep")
-    with (
-        LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
-                     dashboard_address=None) as cluster,
-        Client(cluster) as client,
-    ):
+    with threaded_client() as client:
         first = run_sweep(points[:1], store, client)  # as if stopped after one point
         kept = store.path(points[0].key).stat().st_mtime_ns
         again = run_sweep(points, store, client)
@@ -106,7 +103,7 @@ def threaded_client(workers: int | None = None, scheduler: str | None = None) ->
     """A cluster of threads in this process, so the tests' monkeypatches reach the runs."""
     with (
         LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
-                     dashboard_address=None) as cluster,
+                     dashboard_address=None, scheduler_kwargs=SCHEDULER_OPTIONS) as cluster,
         Client(cluster) as client,
     ):
         yield client

@@ -20,7 +20,7 @@ from distributed import Client, LocalCluster, as_completed
 from distributed.utils import get_mp_context
 from tqdm import tqdm
 
-from fodiff_experiments.forked import can_fork, forked_cluster
+from fodiff_experiments.forked import SCHEDULER_OPTIONS, can_fork, forked_cluster
 from fodiff_experiments.points import Point
 from fodiff_experiments.runner import run_point
 from fodiff_experiments.store import SweepStore
@@ -94,6 +94,7 @@ def local_cluster(count: int) -> Iterator[LocalCluster]:
         processes=True,
         dashboard_address=None,
         silence_logs=logging.ERROR,
+        scheduler_kwargs=SCHEDULER_OPTIONS,
     ) as cluster:
         yield cluster
 

@@ -33,6 +33,10 @@ CONNECT_TIMEOUT = 30.0
 """Seconds a worker tries to reach its scheduler before it gives up."""
 STOP_TIMEOUT = 5.0
 """Seconds the keepers get to end after the scheduler closed, before they are terminated."""
+SCHEDULER_OPTIONS: dict[str, object] = {"dashboard_address": "127.0.0.1:0"}
+"""A local scheduler without dashboard still serves its HTTP routes (health, metrics), by
+default on Dask's dashboard port 8787, which another cluster on this machine may hold: on a
+free port of the loopback instead."""
 
 
 def can_fork() -> bool:
@@ -72,7 +76,8 @@ def forked_cluster(count: int, *, silence_logs: int) -> Iterator[LocalCluster]:
             receive.close()
             keepers.append(keeper)
         with LocalCluster(
-            n_workers=0, processes=True, dashboard_address=None, silence_logs=silence_logs
+            n_workers=0, processes=True, dashboard_address=None, silence_logs=silence_logs,
+            scheduler_kwargs=SCHEDULER_OPTIONS,
         ) as cluster:
             for send in addresses:
                 send.send(cluster.scheduler_address)
