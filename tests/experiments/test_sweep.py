@@ -178,8 +178,9 @@ def dask_cluster(tmp_path: Path) -> Iterator[str]:
     try:
         for _ in range(2):
             started.append(subprocess.Popen(
-                [sys.executable, "-m", "distributed.cli.dask_worker", address, "--nthreads",
-                 "1", "--no-nanny", "--no-dashboard", "--local-directory", str(tmp_path)],
+                [sys.executable, "-m", "distributed.cli.dask_worker", address, "--host",
+                 "127.0.0.1", "--nthreads", "1", "--no-nanny", "--no-dashboard",
+                 "--local-directory", str(tmp_path)],
                 env=env, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
             ))
         with Client(address, timeout=60) as client:
