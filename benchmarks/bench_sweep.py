@@ -15,6 +15,9 @@ amount.png, by ``sweep_cli.write_outputs``); the process's imports are left out 
   point), ``points`` until the last point is stored.
 - ``sweep, fork server``: the same from a process that runs a thread, so Dask's nanny starts
   the workers from its fork server (with the experiments' modules preloaded), as before.
+- ``fork pool``: the same points on a ``multiprocessing`` pool of as many processes forked
+  from this one, no Dask (each document back through the pool's pipe, stored as it comes):
+  a reference for what Dask's scheduler, client and workers cost, not a way fodiff runs.
 - ``loop``: ``runner.run_point`` then ``SweepStore.write`` for each point in turn, in one
   process whose BLAS runs one thread, as the sweep's workers' does: the same computation on
   one core.
@@ -22,16 +25,18 @@ amount.png, by ``sweep_cli.write_outputs``); the process's imports are left out 
   loop would run (shown for reference; see benchmarks/README.md).
 
 CPU is the process's (all its threads) and its children's (the workers and their keepers,
-waited for when the cluster stops). The layouts run in the order loop, loop BLAS threads,
-sweep, sweep fork server, then the reverse (one round), so a change of the host's load
-falls on all alike. Every run's point files, CSV files and figure are checked equal to the
-first run's; the benchmark fails if they are not.
+waited for when the cluster stops). After one untimed sweep run (:data:`WARM_UP`) the
+layouts run in the order loop, loop BLAS threads, sweep, sweep fork server, fork pool, then
+the reverse (one round), so a change of the host's load falls on all alike. Every run's
+point files, CSV files and figure are checked equal to the warm-up's; the benchmark fails
+if they are not.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import multiprocessing
 import os
 import resource
 import statistics
@@ -49,10 +54,13 @@ from fodiff_experiments.store import SweepStore
 from fodiff_experiments.sweep_cli import parser, plan, write_outputs
 
 AXES = ("spray.gamma=0.3:1.0:0.1", "spray.hir=10,15")
-LAYOUTS = ("loop", "loop, BLAS threads", "sweep", "sweep, fork server")
+LAYOUTS = ("loop", "loop, BLAS threads", "sweep", "sweep, fork server", "fork pool")
 SIDES = {"loop": "loop", "loop, BLAS threads": "loop", "sweep": "sweep",
-         "sweep, fork server": "forkserver"}
+         "sweep, fork server": "forkserver", "fork pool": "pool"}
 DERIVED = ("results.csv", "summary.csv", "amount.png")
+WARM_UP = "sweep"
+"""The layout run once, untimed, before the others: it loads everything any layout reads
+(the first run after a while was up to a third slower than the rest of its layout's)."""
 
 
 class Run(NamedTuple):
@@ -122,6 +130,28 @@ def sweep_side(out: Path, duration: float, workers: int, *, fork_server: bool = 
     return Run(phases, cpu_seconds() - cpu + unreaped)
 
 
+def pool_side(out: Path, duration: float, workers: int) -> Run:
+    """The points on a pool of processes forked from this one (no Dask), then the outputs.
+
+    The pool's processes are forked, then closed and waited for, inside ``points``, so
+    their CPU is counted.
+    """
+    cpu, start = cpu_seconds(), time.perf_counter()
+    points = plan(command_line(out, duration))
+    store = SweepStore(out)
+    planned = time.perf_counter()
+    pool = multiprocessing.get_context("fork").Pool(workers)
+    for document in pool.imap_unordered(run_point, points):
+        store.write(document)
+    pool.close()
+    pool.join()
+    ran = time.perf_counter()
+    write_outputs(points, store)
+    end = time.perf_counter()
+    phases = {"plan": planned - start, "points": ran - planned, "outputs": end - ran}
+    return Run(phases, cpu_seconds() - cpu)
+
+
 def cpu_seconds() -> float:
     """CPU seconds of this process (all its threads) and of its children waited for."""
     children = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -188,25 +218,27 @@ def main() -> None:
     options.add_argument("--out", type=Path, help=argparse.SUPPRESS)
     args = options.parse_args()
     if args.side is not None:
-        run = (loop_side(args.out, args.duration) if args.side == "loop"
-               else sweep_side(args.out, args.duration, args.workers,
-                               fork_server=args.side == "forkserver"))
+        if args.side == "loop":
+            run = loop_side(args.out, args.duration)
+        elif args.side == "pool":
+            run = pool_side(args.out, args.duration, args.workers)
+        else:
+            run = sweep_side(args.out, args.duration, args.workers,
+                             fork_server=args.side == "forkserver")
         print(json.dumps(run._asdict()))
         return
     order = [*LAYOUTS, *reversed(LAYOUTS)] * args.rounds
     runs: dict[str, list[Run]] = {layout: [] for layout in LAYOUTS}
-    reference: tuple[list[object], list[bytes]] | None = None
     load = os.getloadavg()[0]
     with tempfile.TemporaryDirectory() as folder:
+        run_layout(WARM_UP, Path(folder) / "warm-up", args.duration, args.workers)
+        reference = outputs(Path(folder) / "warm-up", args.duration)
         for index, layout in enumerate(order):
             out = Path(folder) / f"run{index}"
             runs[layout].append(run_layout(layout, out, args.duration, args.workers))
-            written = outputs(out, args.duration)
-            if reference is None:
-                reference = written
-            elif written != reference:
-                raise SystemExit(f"the {layout} run wrote other numbers than the first run")
-    count = len(reference[0]) if reference else 0
+            if outputs(out, args.duration) != reference:
+                raise SystemExit(f"the {layout} run wrote other numbers than the warm-up run")
+    count = len(reference[0])
     print(f"{count} points, {args.duration} s each, {args.workers} workers; every run's "
           f"point files, CSV files and figure checked equal; "
           f"load average {load:.1f} before, {os.getloadavg()[0]:.1f} after")
