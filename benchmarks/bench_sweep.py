@@ -81,14 +81,26 @@ def command_line(out: Path, duration: float) -> argparse.Namespace:
     return parser().parse_args([*words, *(w for axis in AXES for w in ("--set", axis))])
 
 
-def loop_side(out: Path, duration: float) -> Run:
-    """The points one after another in this process, then the tables and the figure."""
+def plain_side(out: Path, duration: float, pool_size: int | None = None) -> Run:
+    """The points one after another in this process, then the tables and the figure.
+
+    With ``pool_size`` the points run instead on a pool of that many processes forked from
+    this one (no Dask), each document stored as it comes back; the pool is closed and its
+    processes waited for inside ``points``, so their CPU is counted.
+    """
     cpu, start = cpu_seconds(), time.perf_counter()
     points = plan(command_line(out, duration))
     store = SweepStore(out)
     planned = time.perf_counter()
-    for point in points:
-        store.write(run_point(point))
+    if pool_size is None:
+        for point in points:
+            store.write(run_point(point))
+    else:
+        pool = multiprocessing.get_context("fork").Pool(pool_size)
+        for document in pool.imap_unordered(run_point, points):
+            store.write(document)
+        pool.close()
+        pool.join()
     ran = time.perf_counter()
     write_outputs(points, store)
     end = time.perf_counter()
@@ -128,28 +140,6 @@ def sweep_side(out: Path, duration: float, workers: int, *, fork_server: bool = 
     phases = {"plan": planned - start, "start": up - planned, "points": ran - up,
               "stop": stopped - ran - asked, "outputs": end - stopped}
     return Run(phases, cpu_seconds() - cpu + unreaped)
-
-
-def pool_side(out: Path, duration: float, workers: int) -> Run:
-    """The points on a pool of processes forked from this one (no Dask), then the outputs.
-
-    The pool's processes are forked, then closed and waited for, inside ``points``, so
-    their CPU is counted.
-    """
-    cpu, start = cpu_seconds(), time.perf_counter()
-    points = plan(command_line(out, duration))
-    store = SweepStore(out)
-    planned = time.perf_counter()
-    pool = multiprocessing.get_context("fork").Pool(workers)
-    for document in pool.imap_unordered(run_point, points):
-        store.write(document)
-    pool.close()
-    pool.join()
-    ran = time.perf_counter()
-    write_outputs(points, store)
-    end = time.perf_counter()
-    phases = {"plan": planned - start, "points": ran - planned, "outputs": end - ran}
-    return Run(phases, cpu_seconds() - cpu)
 
 
 def cpu_seconds() -> float:
@@ -219,9 +209,9 @@ def main() -> None:
     args = options.parse_args()
     if args.side is not None:
         if args.side == "loop":
-            run = loop_side(args.out, args.duration)
+            run = plain_side(args.out, args.duration)
         elif args.side == "pool":
-            run = pool_side(args.out, args.duration, args.workers)
+            run = plain_side(args.out, args.duration, args.workers)
         else:
             run = sweep_side(args.out, args.duration, args.workers,
                              fork_server=args.side == "forkserver")
