@@ -59,8 +59,9 @@ SIDES = {"loop": "loop", "loop, BLAS threads": "loop", "sweep": "sweep",
          "sweep, fork server": "forkserver", "fork pool": "pool"}
 DERIVED = ("results.csv", "summary.csv", "amount.png")
 WARM_UP = "sweep"
-"""The layout run once, untimed, before the others: it loads everything any layout reads
-(the first run after a while was up to a third slower than the rest of its layout's)."""
+"""The layout run once, untimed, before the others: it reads from disk everything any layout
+reads, so no timed run pays for that. It does not remove the host's slow minutes: the first
+timed runs were still the slowest of their layouts at 22:06 (benchmarks/README.md)."""
 
 
 class Run(NamedTuple):
