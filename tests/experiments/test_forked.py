@@ -11,11 +11,14 @@ import sys
 import threading
 import time
 from pathlib import Path
-from typing import Any
+from types import SimpleNamespace
+from typing import Any, cast
 
 import pytest
+from distributed import LocalCluster
 from fodiff_core import driver
 from fodiff_core.scenario import preset, with_run_options
+from fodiff_experiments import engine
 from fodiff_experiments.engine import open_client
 from fodiff_experiments.forked import can_fork
 from fodiff_experiments.metrics import summarise
@@ -40,7 +43,9 @@ scenario = with_run_options(preset("static"), duration={duration})
 points = make_points(scenario, [{{"spray.gamma": g}} for g in {gammas}])
 forks = can_fork()
 with open_client(2) as client:
+    running = client.run_on_scheduler(lambda dask_scheduler: len(dask_scheduler.running))
     outcome = run_sweep(points, SweepStore({out!r}), client)
+    executed = sorted(client.run(lambda dask_worker: dask_worker.state.executed_count).values())
     nannies = [w["nanny"] for w in client.scheduler_info()["workers"].values()]
     workers = list(client.run(os.getpid).values())
     keepers = list(client.run(os.getppid).values())
@@ -50,7 +55,8 @@ with open_client(2) as client:
                  if c.status == psutil.CONN_LISTEN]
     keepers_parents = [int(Path(f"/proc/{{k}}/stat").read_text().rpartition(")")[2].split()[1])
                        for k in keepers]
-print(json.dumps({{"forks": forks, "ran": len(outcome.ran), "nannies": nannies,
+print(json.dumps({{"forks": forks, "running": running, "executed": executed,
+                  "ran": len(outcome.ran), "nannies": nannies,
                   "workers": workers, "keepers": keepers, "keepers_parents": keepers_parents,
                   "me": os.getpid(), "listening": listening, "scheduler": scheduler}}))
 """
@@ -83,6 +89,10 @@ def test_a_single_threaded_process_forks_its_workers_with_the_driver_numbers(
     assert done.returncode == 0, done.stderr
     seen = json.loads(done.stdout.splitlines()[-1])
     assert seen["forks"] is True
+    # Both workers run when the client is handed over, so each gets a point: tasks sent
+    # before any worker runs all go to the first that registers.
+    assert seen["running"] == 2
+    assert seen["executed"] == [1, 1]
     assert seen["ran"] == 2
     assert seen["nannies"] == [None, None]  # no nanny: forked by the keepers
     assert seen["keepers_parents"] == [seen["me"], seen["me"]]
@@ -119,6 +129,17 @@ def test_a_process_running_threads_gets_its_workers_from_the_fork_server() -> No
     # As a plain process: one BLAS thread, glibc's own mmap threshold.
     assert environs[0]["OPENBLAS_NUM_THREADS"] == "1"
     assert "MALLOC_TRIM_THRESHOLD_" not in environs[0]
+
+
+def test_workers_that_do_not_run_in_time_end_the_wait_with_a_clear_error(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    monkeypatch.setattr(engine, "WORKERS_TIMEOUT", 0.05)
+    one_running = cast(LocalCluster, SimpleNamespace(scheduler=SimpleNamespace(running={"a"})))
+    with pytest.raises(TimeoutError, match=r"1 of the local cluster's 2 workers are running "
+                                           r"after 0\.05 s"):
+        engine.wait_until_running(one_running, 2)
+    engine.wait_until_running(one_running, 1)  # returns at once
 
 
 CRASHING_SWEEP = """
