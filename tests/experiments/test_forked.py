@@ -89,8 +89,8 @@ def test_a_single_threaded_process_forks_its_workers_with_the_driver_numbers(
     assert done.returncode == 0, done.stderr
     seen = json.loads(done.stdout.splitlines()[-1])
     assert seen["forks"] is True
-    # Both workers run when the client is handed over, so each gets a point: tasks sent
-    # before any worker runs all go to the first that registers.
+    # Both workers run when the client is handed over, so each gets a point: the first
+    # worker to run takes two tasks at once, so before the wait it ran both.
     assert seen["running"] == 2
     assert seen["executed"] == [1, 1]
     assert seen["ran"] == 2

@@ -86,11 +86,11 @@ def open_client(workers: int | None = None, scheduler: str | None = None) -> Ite
 def wait_until_running(cluster: LocalCluster, count: int) -> None:
     """Return once ``count`` workers run on the cluster's scheduler (in this process).
 
-    Tasks sent before then go to the workers already running: a sweep of two points sent
-    while one worker of two runs has both on that worker, the other idle, until work
-    stealing moves one, if it does. ``Client.wait_for_workers`` would ask the scheduler
-    every 0.1 s, a tenth of a second of a sweep; this reads the scheduler's set of running
-    workers (its length, safe to read from this thread) every 2 ms.
+    Tasks sent before then go to the first worker that runs, which takes two at once
+    (Dask's worker saturation, 1.1 tasks per thread, rounded up): a sweep of two points
+    had both on one worker and the other idle. ``Client.wait_for_workers`` would ask the
+    scheduler every 0.1 s, a tenth of a second of a sweep; this reads the scheduler's set
+    of running workers (its length, safe to read from this thread) every 2 ms.
 
     Raises:
         TimeoutError: fewer than ``count`` workers run after :data:`WORKERS_TIMEOUT`.
