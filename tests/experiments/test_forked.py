@@ -18,7 +18,7 @@ import pytest
 from distributed import LocalCluster
 from fodiff_core import driver
 from fodiff_core.scenario import preset, with_run_options
-from fodiff_experiments import engine
+from fodiff_experiments import forked
 from fodiff_experiments.engine import open_client
 from fodiff_experiments.forked import can_fork
 from fodiff_experiments.metrics import summarise
@@ -134,12 +134,12 @@ def test_a_process_running_threads_gets_its_workers_from_the_fork_server() -> No
 def test_workers_that_do_not_run_in_time_end_the_wait_with_a_clear_error(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    monkeypatch.setattr(engine, "WORKERS_TIMEOUT", 0.05)
+    monkeypatch.setattr(forked, "CONNECT_TIMEOUT", 0.05)
     one_running = cast(LocalCluster, SimpleNamespace(scheduler=SimpleNamespace(running={"a"})))
     with pytest.raises(TimeoutError, match=r"1 of the local cluster's 2 workers are running "
                                            r"after 0\.05 s"):
-        engine.wait_until_running(one_running, 2)
-    engine.wait_until_running(one_running, 1)  # returns at once
+        forked.wait_until_running(one_running, 2)
+    forked.wait_until_running(one_running, 1)  # returns at once
 
 
 CRASHING_SWEEP = """

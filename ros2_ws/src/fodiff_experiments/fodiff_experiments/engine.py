@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import logging
 import os
-import time
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -28,8 +27,6 @@ from fodiff_experiments.store import SweepStore
 
 CONNECT_TIMEOUT = 30.0
 """Seconds to wait for an existing scheduler to answer."""
-WORKERS_TIMEOUT = 60.0
-"""Seconds the local cluster's workers get to run before the sweep gives up."""
 PRELOAD = ("distributed", "fodiff_experiments.runner", "fodiff_experiments.tuning")
 """Modules the local workers' fork server (used when forking is unsafe) imports once."""
 LOCAL_CONFIG: dict[str, object] = {
@@ -64,7 +61,7 @@ def open_client(workers: int | None = None, scheduler: str | None = None) -> Ite
 
     The LocalCluster (default :func:`default_workers` processes, one thread each, no
     dashboard) lives as long as the context; the client is yielded once every worker
-    runs (:func:`wait_until_running`). When this process runs a single thread (a
+    runs. When this process runs a single thread (a
     command such as ``sweep.py``), its workers are forked from it before the scheduler
     starts (:mod:`fodiff_experiments.forked`): they have its modules and start in
     milliseconds. Otherwise (a test, a notebook: threads running) Dask's nanny starts them
@@ -79,28 +76,7 @@ def open_client(workers: int | None = None, scheduler: str | None = None) -> Ite
         return
     count = default_workers() if workers is None else workers
     with dask.config.set(LOCAL_CONFIG), local_cluster(count) as cluster, Client(cluster) as client:
-        wait_until_running(cluster, count)
         yield client
-
-
-def wait_until_running(cluster: LocalCluster, count: int) -> None:
-    """Return once ``count`` workers run on the cluster's scheduler (in this process).
-
-    Tasks sent before then go to the first worker that runs, which takes two at once
-    (Dask's worker saturation, 1.1 tasks per thread, rounded up): a sweep of two points
-    had both on one worker and the other idle. ``Client.wait_for_workers`` would ask the
-    scheduler every 0.1 s, a tenth of a second of a sweep; this reads the scheduler's set
-    of running workers (its length, safe to read from this thread) every 2 ms.
-
-    Raises:
-        TimeoutError: fewer than ``count`` workers run after :data:`WORKERS_TIMEOUT`.
-    """
-    deadline = time.monotonic() + WORKERS_TIMEOUT
-    while (running := len(cluster.scheduler.running)) < count:
-        if time.monotonic() > deadline:
-            raise TimeoutError(f"{running} of the local cluster's {count} workers are "
-                               f"running after {WORKERS_TIMEOUT:g} s")
-        time.sleep(0.002)
 
 
 @contextmanager

@@ -18,6 +18,7 @@ import multiprocessing
 import os
 import signal
 import threading
+import time
 import types
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
@@ -57,8 +58,10 @@ def forked_cluster(count: int, *, silence_logs: int) -> Iterator[LocalCluster]:
 
     Call it only when :func:`can_fork`. The keepers are forked first; the scheduler then
     starts (no dashboard, logs below ``silence_logs`` dropped) and each keeper gets its
-    address. On exit the scheduler closes its workers and the keepers end; a keeper still
-    running after :data:`STOP_TIMEOUT` is terminated with its worker.
+    address. The cluster is yielded once its workers run, as a LocalCluster that starts
+    its own is (:func:`wait_until_running`). On exit the scheduler closes its workers and
+    the keepers end; a keeper still running after :data:`STOP_TIMEOUT` is terminated with
+    its worker.
     """
     _prepare_workers()
     context = multiprocessing.get_context("fork")
@@ -82,11 +85,33 @@ def forked_cluster(count: int, *, silence_logs: int) -> Iterator[LocalCluster]:
             for send in addresses:
                 send.send(cluster.scheduler_address)
                 send.close()
+            wait_until_running(cluster, count)
             yield cluster
     finally:
         for send in addresses:
             send.close()
         _end(keepers)
+
+
+def wait_until_running(cluster: LocalCluster, count: int) -> None:
+    """Return once ``count`` workers run on the cluster's scheduler (in this process).
+
+    Tasks sent before then go to the first worker that runs, which takes two at once
+    (Dask's worker saturation, 1.1 tasks per thread, rounded up): a sweep of two points
+    had both on one worker and the other idle. ``Client.wait_for_workers`` would ask the
+    scheduler every 0.1 s, a tenth of a second of a sweep; this reads the scheduler's set
+    of running workers (its length, safe to read from this thread) every 2 ms, for as long
+    as a worker tries to reach the scheduler.
+
+    Raises:
+        TimeoutError: fewer than ``count`` workers run after :data:`CONNECT_TIMEOUT`.
+    """
+    deadline = time.monotonic() + CONNECT_TIMEOUT
+    while (running := len(cluster.scheduler.running)) < count:
+        if time.monotonic() > deadline:
+            raise TimeoutError(f"{running} of the local cluster's {count} workers are "
+                               f"running after {CONNECT_TIMEOUT:g} s")
+        time.sleep(0.002)
 
 
 def _prepare_workers() -> None:
