@@ -11,8 +11,8 @@ amount.png, by ``sweep_cli.write_outputs``); the process's imports are left out 
 
 - ``sweep``: what ``sweep.py`` does, with its progress bar: a LocalCluster started (its
   workers forked from the process, which runs one thread then), ``run_sweep``, the cluster
-  stopped. Phases: ``start`` until the last worker registered (the first may already run a
-  point), ``points`` until the last point is stored.
+  stopped. Phases: ``start`` until the last worker registered (the points are sent once
+  every worker runs), ``points`` until the last point is stored.
 - ``sweep, fork server``: the same from a process that runs a thread, so Dask's nanny starts
   the workers from its fork server (with the experiments' modules preloaded), as before.
 - ``fork pool``: the same points on a ``multiprocessing`` pool of as many processes forked
@@ -114,10 +114,11 @@ def sweep_side(out: Path, duration: float, workers: int, *, fork_server: bool = 
 
     CPU: this process's (scheduler, client, writing) and its children's (the workers and
     their keepers, all ended and waited for when the cluster closes). ``start`` ends when
-    the last worker registered with the scheduler (its event log), while the first ones may
-    already run points. With ``fork_server`` an idle thread runs first, so the cluster's
-    workers come from Dask's fork server (as in a process with threads); their CPU is then
-    read before they stop, and the fork server's own (its imports) is not counted.
+    the last worker registered with the scheduler (its event log); the points are sent once
+    every worker runs, a few milliseconds later. With ``fork_server`` an idle thread runs
+    first, so the cluster's workers come from Dask's fork server (as in a process with
+    threads); their CPU is then read before they stop, and the fork server's own (its
+    imports) is not counted.
     """
     if fork_server:
         threading.Thread(target=threading.Event().wait, daemon=True).start()

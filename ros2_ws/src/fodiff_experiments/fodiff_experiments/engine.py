@@ -61,11 +61,11 @@ def open_client(workers: int | None = None, scheduler: str | None = None) -> Ite
 
     The LocalCluster (default :func:`default_workers` processes, one thread each, no
     dashboard) lives as long as the context; the client is yielded once every worker
-    runs. When this process runs a single thread (a
-    command such as ``sweep.py``), its workers are forked from it before the scheduler
-    starts (:mod:`fodiff_experiments.forked`): they have its modules and start in
-    milliseconds. Otherwise (a test, a notebook: threads running) Dask's nanny starts them
-    from a fork server that has imported distributed and the experiments' modules once
+    runs. When this process runs a single thread (a command such as ``sweep.py``), its
+    workers are forked from it before the scheduler starts
+    (:mod:`fodiff_experiments.forked`): they have its modules and start in milliseconds.
+    Otherwise (a test, a notebook: threads running) Dask's nanny starts them from a fork
+    server that has imported distributed and the experiments' modules once
     (:data:`PRELOAD`), about a second; forking a process that runs threads is not safe.
     Either way Dask's background work that serves only a dashboard is off or slowed
     (:data:`LOCAL_CONFIG`).
